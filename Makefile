@@ -9,9 +9,9 @@ endif
 
 DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libhdf5-dev libfftw3-dev libeigen3-dev \
 	nlohmann-json3-dev libsqlite3-dev libgtest-dev libbenchmark-dev libvalijson-dev \
-	libcli11-dev python3-h5py python3-numpy
+	libcli11-dev python3-h5py python3-numpy python3-matplotlib
 
-.PHONY: all deps configure build test bench reproduce clean
+.PHONY: all deps configure build test bench reproduce campaigns figures report clean
 
 all: build
 
@@ -37,9 +37,43 @@ test: build
 bench: build
 	OMP_PROC_BIND=close $(BUILD_DIR)/bench/hydro_bench --benchmark_counters_tabular=true
 
-# The main job. For now: the 3D Sod tube at the shipped resolution.
+# The main job: the Sod check, every campaign of the study (campaign/specs/), the tables, the
+# figures and the report, all from scratch into results/ (the database and runs stay out of
+# git). QUICK=1 runs one seed and three Mach points per medium into results/quick/ instead.
+PYTHON := /usr/bin/python3
+CAMPAIGN := $(BUILD_DIR)/campaign/campaign
+STUDY_CAMPAIGNS := table2 table3 mach_scan symmetrisation symmetrisation_free clump_profile \
+	scheme_choices
+ifdef QUICK
+RESULTS := results/quick
+ONLY_table2 := --only 'seed=[1]'
+ONLY_table3 := --only 'seed=[1]'
+ONLY_clump_profile := --only 'seed=[1]'
+ONLY_mach_scan := --only 'mach_number=[0.33,1.0,2.0]'
+else
+RESULTS := results
+endif
+DATABASE := $(RESULTS)/remora.sqlite
+
 reproduce: build
-	$(BUILD_DIR)/solver/solver run solver/scenes/sod.json --out results/runs/sod --overwrite
+	@start=$$(date +%s); \
+	$(MAKE) --no-print-directory campaigns figures report && \
+	echo "make reproduce$(if $(QUICK), QUICK=1): $$(( $$(date +%s) - start )) s wall" | \
+		tee $(RESULTS)/reproduce_time.txt
+
+campaigns: build
+	mkdir -p $(RESULTS)
+	$(BUILD_DIR)/solver/solver run solver/scenes/sod.json --out $(RESULTS)/runs/sod --overwrite --quiet
+	$(foreach spec,$(STUDY_CAMPAIGNS),$(CAMPAIGN) --db $(DATABASE) run $(spec).json $(ONLY_$(spec)) &&) true
+	$(CAMPAIGN) --db $(DATABASE) table table2.json --csv $(RESULTS)/table2.csv
+	$(CAMPAIGN) --db $(DATABASE) table table3.json --csv $(RESULTS)/table3.csv
+
+figures: deps
+	$(PYTHON) results/scripts/figures.py --db $(DATABASE) --out $(RESULTS)/figures
+
+report: deps
+	$(PYTHON) results/scripts/report.py --db $(DATABASE) --figures $(RESULTS)/figures \
+		--out $(RESULTS)/REPORT.md
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -1,5 +1,6 @@
 // campaign: grids of solver runs, cached in SQLite, and the paper's tables from them.
-//   campaign run SPEC [--db FILE] [--jobs N] [--rerun-stale] [--retry-failed] [--quiet]
+//   campaign run SPEC [--db FILE] [--jobs N] [--only AXIS=VALUES] [--rerun-stale]
+//                [--retry-failed] [--quiet]
 //   campaign status [CAMPAIGN] [--db FILE]
 //   campaign query "SQL" | --where KEY=VALUE [--format csv|json|table] [--db FILE]
 //   campaign table SPEC [--csv FILE] [--db FILE]
@@ -32,6 +33,9 @@ int main(int argc, char** argv) {
                   "Rerun results of another solver version");
     run->add_flag("--retry-failed", run_options.retry_failed, "Rerun failed and timed-out jobs");
     run->add_flag("--quiet", run_options.quiet, "No progress line");
+    run->add_option("--only", run_options.only,
+                    "AXIS=VALUES: only the points whose axis takes one of these values (a JSON "
+                    "value or array; repeatable)");
 
     std::string status_campaign;
     CLI::App* status = app.add_subcommand("status", "Jobs by state, per campaign");

@@ -21,7 +21,8 @@ remora_test_suite(physics physics)
 remora_test_suite(campaign campaign)
 target_link_libraries(campaign_tests PRIVATE remora_campaign)
 target_compile_definitions(campaign_tests PRIVATE
-  REMORA_CAMPAIGN_BINARY="$<TARGET_FILE:campaign>")
+  REMORA_CAMPAIGN_BINARY="$<TARGET_FILE:campaign>"
+  REMORA_CAMPAIGN_SPECS_DIR="${PROJECT_SOURCE_DIR}/campaign/specs")
 add_dependencies(campaign_tests campaign)
 
 # The snapshot as a user's Python sees it.
@@ -29,3 +30,7 @@ add_test(NAME snapshot_opens_in_h5py
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/snapshot_h5py.sh $<TARGET_FILE:solver>
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(snapshot_opens_in_h5py PROPERTIES LABELS unit)
+add_test(NAME snapshot_projects_in_yt
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/snapshot_yt.sh $<TARGET_FILE:solver>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(snapshot_projects_in_yt PROPERTIES LABELS unit SKIP_RETURN_CODE 77)

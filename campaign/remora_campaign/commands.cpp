@@ -7,6 +7,7 @@
 #include "remora_campaign/store.hpp"
 #include "remora_campaign/tables.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <ctime>
@@ -103,11 +104,42 @@ std::string quoted(const std::string& text) {
     return out + "'";
 }
 
+// The points --only keeps: for each AXIS=VALUES, those whose AXIS takes one of VALUES. An axis
+// the campaign lacks, or a value the axis lacks, is an error: it would silently drop the run.
+std::vector<Job> restrict_jobs(const CampaignSpec& spec, std::vector<Job> jobs,
+                               const std::vector<std::string>& only) {
+    for (const std::string& restriction : only) {
+        const auto equals = restriction.find('=');
+        const std::string name = restriction.substr(0, equals);
+        const auto axis = std::find_if(spec.axes.begin(), spec.axes.end(),
+                                       [&](const Axis& a) { return a.name == name; });
+        if (equals == std::string::npos || axis == spec.axes.end())
+            throw SpecError("--only " + restriction + ": campaign " + spec.name +
+                            " has no axis \"" + name + "\"");
+        nlohmann::json values;
+        try {
+            values = nlohmann::json::parse(restriction.substr(equals + 1));
+        } catch (const nlohmann::json::parse_error&) {
+            throw SpecError("--only " + restriction + ": the values are not JSON");
+        }
+        if (!values.is_array()) values = nlohmann::json::array({values});
+        for (const auto& value : values)
+            if (std::find(axis->values.begin(), axis->values.end(), value) == axis->values.end())
+                throw SpecError("--only " + restriction + ": axis " + name + " has no value " +
+                                value.dump());
+        std::erase_if(jobs, [&](const Job& job) {
+            return std::find(values.begin(), values.end(), job.coordinates.at(name)) ==
+                   values.end();
+        });
+    }
+    return jobs;
+}
+
 } // namespace
 
 int run_campaign(const CommonOptions& common, const RunOptions& options) {
     const CampaignSpec spec = load_campaign(find_campaign_file(options.spec));
-    const std::vector<Job> jobs = expand_jobs(spec);
+    const std::vector<Job> jobs = restrict_jobs(spec, expand_jobs(spec), options.only);
     const fs::path solver = solver_of(common);
     const std::string version = solver_version(solver);
     Store store = Store::open(common.database);

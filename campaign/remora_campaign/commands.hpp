@@ -18,6 +18,8 @@ struct RunOptions {
     bool rerun_stale = false;
     bool retry_failed = false;
     bool quiet = false;
+    // AXIS=VALUES (a JSON value or array): run only the points whose AXIS takes one of them.
+    std::vector<std::string> only;
 };
 
 struct QueryOptions {

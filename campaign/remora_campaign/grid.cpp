@@ -1,5 +1,8 @@
 #include "remora_campaign/grid.hpp"
 
+#include "remora/eos.hpp"
+#include "remora/units.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -68,6 +71,51 @@ void apply_regime(json& scene, const Axis& axis, const json& value) {
               json::array({regime.clump_speed, 0.0, 0.0}));
 }
 
+// The study's two media (Table 1): "hot" at 1e7 K and "very hot" at 1e8 K.
+void apply_medium(json& scene, const Axis& axis, const json& value) {
+    static const std::map<std::string, double, std::less<>> temperatures = {{"hot", 1e7},
+                                                                            {"very_hot", 1e8}};
+    const auto found =
+        value.is_string() ? temperatures.find(value.get<std::string>()) : temperatures.end();
+    if (found == temperatures.end())
+        fail(axis, "unknown medium " + value.dump() + " (known: hot, very_hot)");
+    set_field(scene, axis, "/initial_conditions/medium/temperature", found->second);
+}
+
+double sound_speed_of_medium(json& scene, const Axis& axis) {
+    const double temperature =
+        existing_field(scene, axis, "/initial_conditions/medium/temperature").get<double>();
+    const double mu =
+        existing_field(scene, axis, "/initial_conditions/mean_molecular_weight").get<double>();
+    const double gamma = existing_field(scene, axis, "/eos/gamma").get<double>();
+    return ideal_gas_sound_speed(gamma,
+                                 units::internal_energy_from_temperature(temperature, mu, gamma));
+}
+
+// Figs. 2-3: the clump's speed set to a Mach number of the medium (as the point has it so
+// far, so a medium axis goes first), along its base direction. The run's times scale by the
+// ratio of the speeds, so that every point travels the distances the base scene does: the
+// same transient, and the same path short of the clump's own wake.
+void apply_mach_number(json& scene, const Axis& axis, const json& value) {
+    const double mach = positive_factor(axis, value);
+    json& velocity = existing_field(scene, axis, "/initial_conditions/clump/velocity");
+    const double base_speed =
+        std::hypot(velocity[0].get<double>(), velocity[1].get<double>(), velocity[2].get<double>());
+    if (!(base_speed > 0.0)) fail(axis, "the base scene's clump has no direction of motion");
+    const double speed = mach * sound_speed_of_medium(scene, axis);
+    for (auto& component : velocity)
+        component = component.get<double>() * speed / base_speed;
+    const double time_factor = base_speed / speed;
+    for (const char* pointer : {"/integrator/t_end", "/measurement/transient",
+                                "/measurement/early_duration", "/measurement/local_window"})
+        if (scene.contains(json::json_pointer(pointer)))
+            set_field(scene, axis, pointer,
+                      existing_field(scene, axis, pointer).get<double>() * time_factor);
+    if (scene.contains(json::json_pointer("/output/snapshot_times")))
+        for (auto& time : existing_field(scene, axis, "/output/snapshot_times"))
+            time = time.get<double>() * time_factor;
+}
+
 // Table 2: more, lighter hot particles at the same mass density.
 void apply_n_hot_factor(json& scene, const Axis& axis, const json& value) {
     scale_particles(scene, axis, "/initial_conditions/medium/particles",
@@ -96,6 +144,8 @@ using Preset = std::function<void(json&, const Axis&, const json&)>;
 const std::map<std::string, Preset, std::less<>>& presets() {
     static const std::map<std::string, Preset, std::less<>> table = {
         {"regime", apply_regime},
+        {"medium", apply_medium},
+        {"mach_number", apply_mach_number},
         {"n_hot_factor", apply_n_hot_factor},
         {"rho_hot_factor", apply_rho_hot_factor},
         {"seed", apply_seed}};

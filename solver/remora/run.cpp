@@ -100,7 +100,6 @@ nlohmann::json conservation_record(const ConservedTotals& initial, const Conserv
             {"momentum_relative_change", std::sqrt(momentum_change) / momentum_scale}};
 }
 
-// The extra snapshot datasets a scene's fields allow.
 // The extra snapshot datasets a scene's fields allow. Drag scenes add each particle's
 // temperature change since t = 0 in K (into temperature_change), for the heating figures.
 SnapshotFields extra_snapshot_fields(const Scene& scene, const Particles& particles,

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -136,6 +137,47 @@ TEST(Expand, RegimePresetSetsTemperatureAndVelocity) {
     }
 }
 
+TEST(Expand, MediumPresetSetsTheTemperature) {
+    const std::vector<GridPoint> points =
+        expand(resolved_drag_scene(), {{"medium", "medium", {"hot", "very_hot"}}});
+    ASSERT_EQ(points.size(), 2u);
+    EXPECT_EQ(points[0].scene[medium_temperature], 1e7);
+    EXPECT_EQ(points[1].scene[medium_temperature], 1e8);
+    EXPECT_TRUE(contains(invalid_argument_message([] {
+                             expand(resolved_drag_scene(), {{"medium", "medium", {"warm"}}});
+                         }),
+                         "warm"));
+}
+
+// The sound speed sqrt(gamma k T / (mu m_p)) from CGS constants, in km/s: about 480 km/s at
+// 1e7 K and 1510 km/s at 1e8 K for mu = 0.6 (brief, "The scene").
+double sound_speed_km_s(double temperature) {
+    return std::sqrt(5.0 / 3.0 * 1.380649e-16 * temperature / (0.6 * 1.67262192e-24)) / 1e5;
+}
+
+TEST(Expand, MachNumberPresetSetsTheSpeedAndKeepsTheDistances) {
+    const json base = resolved_drag_scene();
+    const std::vector<GridPoint> points =
+        expand(base, {{"medium", "medium", {"very_hot"}}, {"mach", "mach_number", {0.5, 2.0}}});
+    ASSERT_EQ(points.size(), 2u);
+    const json::json_pointer t_end("/integrator/t_end"), transient("/measurement/transient");
+    for (const GridPoint& point : points) {
+        const double mach = point.coordinates["mach"];
+        const double speed = point.scene[clump_velocity][0];
+        EXPECT_NEAR(speed, mach * sound_speed_km_s(1e8), 1e-6 * speed);
+        EXPECT_EQ(point.scene[clump_velocity][1], 0.0);
+        // Every point travels the base scene's distances: time x speed is kept.
+        EXPECT_NEAR(point.scene[t_end].get<double>() * speed, 3.0 * 500.0, 1e-9);
+        EXPECT_NEAR(point.scene[transient].get<double>() * speed, 0.2 * 500.0, 1e-9);
+        EXPECT_NEAR(point.scene["/output/snapshot_times/3"_json_pointer].get<double>() * speed,
+                    3.0 * 500.0, 1e-9);
+    }
+    EXPECT_TRUE(contains(invalid_argument_message([] {
+                             expand(resolved_drag_scene(), {{"mach", "mach_number", {-1}}});
+                         }),
+                         "-1"));
+}
+
 TEST(Expand, UnknownRegimeThrows) {
     const std::string message = invalid_argument_message([] {
         expand(resolved_drag_scene(), {{"regime", "regime", {"mach_3"}}});
@@ -215,9 +257,9 @@ TEST(Expand, MissingPointerInPresetPointThrows) {
 
 TEST(Expand, PathThatIsNeitherPresetNorPointerThrows) {
     const std::string message = invalid_argument_message([] {
-        expand(resolved_drag_scene(), {{"mach", "mach_number", {1}}});
+        expand(resolved_drag_scene(), {{"mach", "mach_factor", {1}}});
     });
-    EXPECT_TRUE(contains(message, "mach_number")) << message;
+    EXPECT_TRUE(contains(message, "mach_factor")) << message;
 }
 
 TEST(Expand, EmptyOrRepeatedAxesThrow) {

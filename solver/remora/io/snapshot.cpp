@@ -25,7 +25,12 @@ void write_header(hdf5::File& output, std::size_t count, const Box& box, double 
     // Zero masses in the table tell readers to use the per-particle Masses dataset.
     const std::array<double, particle_type_count> mass_table{};
 
-    header.write_attribute("BoxSize", std::span<const double>(box.size));
+    // GADGET's BoxSize is one number, which yt's GADGET front end requires; a box with unequal
+    // sides has no GADGET form and gets SWIFT's three.
+    if (box.size[0] == box.size[1] && box.size[1] == box.size[2])
+        header.write_attribute("BoxSize", box.size[0]);
+    else
+        header.write_attribute("BoxSize", std::span<const double>(box.size));
     header.write_attribute("NumPart_ThisFile", std::span<const std::uint32_t>(counts));
     header.write_attribute("NumPart_Total", std::span<const std::uint32_t>(counts));
     header.write_attribute("NumPart_Total_HighWord", std::span<const std::uint32_t>(high_words));
@@ -35,6 +40,10 @@ void write_header(hdf5::File& output, std::size_t count, const Box& box, double 
     header.write_attribute("NumFilesPerSnapshot", 1);
     header.write_attribute("Flag_Entropy_ICs", 0);
     header.write_attribute("Dimension", 3);
+    // No cosmology: a static box in h100 = 1 units.
+    header.write_attribute("Omega0", 0.0);
+    header.write_attribute("OmegaLambda", 0.0);
+    header.write_attribute("HubbleParam", 1.0);
     header.write_attribute("Code", std::string("remora"));
     header.write_attribute("RemoraScene", resolved_scene_json);
 }

@@ -21,8 +21,11 @@ DragMeasurements::DragMeasurements(const Scene& scene, const Simulation& simulat
     if (!particles.has(Field::phase)) return;
     const auto& ids = particles.ids();
     series_.emplace(directory / "clump.csv");
-    remoras_.emplace(*std::max_element(ids.begin(), ids.end()),
-                     scene.measurement.remora_speed_fraction);
+    const double time_scale = scene.units == UnitSystemName::astro ? units::internal_time_gyr : 1.0;
+    remoras_.emplace(
+        *std::max_element(ids.begin(), ids.end()),
+        remora_rules({scene.measurement.remora_radius, scene.measurement.remora_speed_fraction}),
+        scene.measurement.transient, time_scale);
     radial_.emplace(radial_shell_width, radial_max_radius);
     record(sample_clump(particles, scene.box, 0.0, {}));
 }
@@ -44,8 +47,11 @@ nlohmann::json DragMeasurements::finish(double gas_density) {
     const auto& drag = std::get<DragInitialConditions>(scene_.initial_conditions);
     const double hot_energy = units::internal_energy_from_temperature(
         drag.medium.temperature, drag.mean_molecular_weight, scene_.eos.gamma);
-    return summarise_drag(samples_, scene_, gas_density,
-                          ideal_gas_sound_speed(scene_.eos.gamma, hot_energy));
+    remoras_->write_path_csv(directory_ / "remora_path.csv");
+    nlohmann::json record = summarise_drag(samples_, scene_, gas_density,
+                                           ideal_gas_sound_speed(scene_.eos.gamma, hot_energy));
+    record["remoras"] = remoras_->summary();
+    return record;
 }
 
 void DragMeasurements::record(const ClumpSample& sample) {

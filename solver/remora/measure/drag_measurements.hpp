@@ -1,6 +1,7 @@
 #pragma once
 // A drag scene's measurements, switched on by its phase field: the clump series (clump.csv),
-// remoras and the radial distribution (radial.csv) while running, the drag record at the end.
+// remoras (remora_path.csv) and the radial distribution (radial.csv) while running, the drag
+// record at the end.
 #include "remora/measure/clump_tracker.hpp"
 #include "remora/measure/remoras.hpp"
 #include "remora/simulation.hpp"

@@ -90,10 +90,6 @@ nlohmann::json summarise_drag(const std::vector<ClumpSample>& samples, const Sce
         {"h_hot", h_hot},
         {"h_ij", h_ij},
         {"symmetrisation", to_string(scene.sph.symmetrisation)}};
-    long max_remoras = 0;
-    for (const auto& s : samples)
-        max_remoras = std::max(max_remoras, s.remoras);
-    record["remoras"] = {{"final", samples.back().remoras}, {"max", max_remoras}};
 
     double r_eff = not_measured;
     std::string estimator;

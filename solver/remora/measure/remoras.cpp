@@ -1,7 +1,10 @@
 #include "remora/measure/remoras.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -16,31 +19,119 @@ double distance_from(const Particles& particles, const Box& box, std::size_t i,
                       box.separation(particles[Field::position_z][i], centre[2], 2));
 }
 
+constexpr std::array<Field, 3> position_fields{Field::position_x, Field::position_y,
+                                               Field::position_z};
+constexpr std::array<Field, 3> velocity_fields{Field::velocity_x, Field::velocity_y,
+                                               Field::velocity_z};
+
 } // namespace
 
-RemoraTracker::RemoraTracker(std::uint64_t max_id, double speed_fraction)
-    : comoving_time_(max_id + 1, 0.0), speed_fraction_(speed_fraction) {}
+std::vector<RemoraRule> remora_rules(const RemoraRule& main) {
+    return {main,
+            {0.75 * main.radius_h_hot, main.speed_fraction},
+            {1.5 * main.radius_h_hot, main.speed_fraction},
+            {main.radius_h_hot, 2.0 * main.speed_fraction},
+            {main.radius_h_hot, 0.5 * main.speed_fraction}};
+}
+
+RemoraTracker::RemoraTracker(std::uint64_t max_id, std::vector<RemoraRule> rules, double transient,
+                             double time_scale)
+    : longest_trap_(max_id + 1, 0.0), transient_(transient), time_scale_(time_scale) {
+    for (const RemoraRule& rule : rules)
+        counts_.push_back({rule, std::vector<double>(max_id + 1, 0.0)});
+}
 
 long RemoraTracker::update(const Particles& particles, const Box& box, const ClumpSample& clump,
                            double dt) {
     const auto& phase = particles[Field::phase];
     const auto& ids = particles.ids();
-    const double reach = 2.0 * clump.mean_h_hot;
-    const double crossing_time = clump.speed > 0.0 ? reach / clump.speed : 0.0;
-    const double speed_limit = speed_fraction_ * clump.speed;
-    long remoras = 0;
+    std::vector<double> radius, dwell;
+    double watch_radius = 0.0;
+    for (const RuleCount& count : counts_) {
+        radius.push_back(count.rule.radius_h_hot * clump.mean_h_hot);
+        // Without relative motion nothing flows past, and no particle can be told trapped.
+        dwell.push_back(clump.speed > 0.0
+                            ? 2.0 * radius.back() / (count.rule.speed_fraction * clump.speed)
+                            : std::numeric_limits<double>::infinity());
+        watch_radius = std::max(watch_radius, radius.back());
+    }
+    std::vector<long> remoras(counts_.size(), 0);
     for (std::size_t i = 0; i < particles.size(); ++i) {
         if (phase[i] == 1.0) continue;
-        double& time = comoving_time_[ids[i]];
-        const double dvx = particles[Field::velocity_x][i] - clump.velocity[0];
-        const double dvy = particles[Field::velocity_y][i] - clump.velocity[1];
-        const double dvz = particles[Field::velocity_z][i] - clump.velocity[2];
-        const bool comoving = distance_from(particles, box, i, clump.position) < reach &&
-                              std::sqrt(dvx * dvx + dvy * dvy + dvz * dvz) < speed_limit;
-        time = comoving ? time + dt : 0.0;
-        remoras += comoving && time > crossing_time;
+        Vector3 offset;
+        for (int a = 0; a < 3; ++a)
+            offset[a] = box.separation(particles[position_fields[a]][i], clump.position[a], a);
+        const double distance = std::hypot(offset[0], offset[1], offset[2]);
+        const std::uint64_t id = ids[i];
+        for (std::size_t k = 0; k < counts_.size(); ++k) {
+            double& time = counts_[k].trapped_time[id];
+            time = distance < radius[k] ? time + dt : 0.0;
+            remoras[k] += time > dwell[k];
+        }
+        longest_trap_[id] = std::max(longest_trap_[id], counts_.front().trapped_time[id]);
+        if (distance < watch_radius) {
+            Vector3 relative_velocity;
+            for (int a = 0; a < 3; ++a)
+                relative_velocity[a] = particles[velocity_fields[a]][i] - clump.velocity[a];
+            paths_[id].push_back({clump.time, offset, relative_velocity,
+                                  counts_.front().trapped_time[id] > dwell.front()});
+        }
     }
-    return remoras;
+    const bool measured = clump.time >= transient_;
+    if (measured) measured_time_ += dt;
+    for (std::size_t k = 0; k < counts_.size(); ++k) {
+        RuleCount& count = counts_[k];
+        if (measured) count.weighted_count += static_cast<double>(remoras[k]) * dt;
+        count.max = std::max(count.max, remoras[k]);
+        count.final = remoras[k];
+    }
+    return remoras.front();
+}
+
+std::uint64_t RemoraTracker::longest_trapped_id() const {
+    std::uint64_t best = 0;
+    for (const auto& [id, path] : paths_)
+        if (!paths_.contains(best) || longest_trap_[id] > longest_trap_[best] ||
+            (longest_trap_[id] == longest_trap_[best] && id < best))
+            best = id;
+    return best;
+}
+
+nlohmann::json RemoraTracker::summary() const {
+    auto count_json = [&](const RuleCount& count) {
+        return nlohmann::json{
+            {"radius_h_hot", count.rule.radius_h_hot},
+            {"speed_fraction", count.rule.speed_fraction},
+            {"mean", measured_time_ > 0.0 ? count.weighted_count / measured_time_ : 0.0},
+            {"max", count.max},
+            {"final", count.final}};
+    };
+    nlohmann::json record = count_json(counts_.front());
+    record["variants"] = nlohmann::json::array();
+    for (std::size_t k = 1; k < counts_.size(); ++k)
+        record["variants"].push_back(count_json(counts_[k]));
+    if (!paths_.empty()) {
+        const std::uint64_t id = longest_trapped_id();
+        const auto& path = paths_.at(id);
+        record["path"] = {{"particle_id", id},
+                          {"longest_trap", longest_trap_[id] * time_scale_},
+                          {"remora", std::any_of(path.begin(), path.end(),
+                                                 [](const PathPoint& p) { return p.remora; })}};
+    }
+    return record;
+}
+
+void RemoraTracker::write_path_csv(const std::filesystem::path& file) const {
+    std::ofstream stream(file);
+    stream.precision(10);
+    stream << "time,dx,dy,dz,dvx,dvy,dvz,remora\n";
+    if (!paths_.empty())
+        for (const PathPoint& p : paths_.at(longest_trapped_id()))
+            stream << p.time * time_scale_ << ',' << p.offset[0] << ',' << p.offset[1] << ','
+                   << p.offset[2] << ',' << p.relative_velocity[0] << ',' << p.relative_velocity[1]
+                   << ',' << p.relative_velocity[2] << ',' << p.remora << '\n';
+    stream.close();
+    if (!stream) throw std::runtime_error(file.string() + ": writing the remora path failed");
 }
 
 RadialDistribution::RadialDistribution(double shell_width, double max_radius)

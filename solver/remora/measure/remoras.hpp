@@ -1,9 +1,16 @@
 #pragma once
 // Remoras (brief, "The question"): hot particles trapped with the clump. The rule, also in
-// the README: a hot particle is co-moving while it lies within 2 h_hot of the clump's centre
-// of mass and its velocity differs from the clump's by less than remora_speed_fraction x V,
-// V the clump's speed relative to the hot gas. It is a remora once it has been co-moving
-// without a break for longer than one crossing time of 2 h_hot, 2 h_hot / V.
+// the README: a hot particle is trapped while it lies within radius_h_hot x h_hot of the
+// clump's centre of mass, and it is a remora once it has stayed trapped without a break for
+// longer than 2 r / (speed_fraction x V), V the clump's speed relative to the hot gas. A
+// particle that stays inside a sphere of radius r for that long has moved, on average, with
+// the clump to within speed_fraction x V; gas that flows past crosses the sphere in 2 r / V.
+// The rule asks for co-motion on average, not at every instant, because remoras oscillate.
+//
+// The tracker counts under a main rule and a few variants (the main radius x 0.75 and x 1.5,
+// the main speed fraction x 2 and x 0.5), so that a run reports how the count moves with the
+// rule. It also keeps the clump-frame path of every hot particle that comes within the
+// largest radius, and writes the path of the longest-trapped one (remora_path.csv).
 //
 // Also the radial distribution of hot particles about the clump's centre: the pair count
 // in 2.5 kpc shells out to 0.5 Mpc, normalised by the count a uniform medium would give, and
@@ -12,21 +19,55 @@
 #include "remora/measure/clump_tracker.hpp"
 #include "remora/particles.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
+#include <unordered_map>
 #include <vector>
 
 namespace remora::measure {
 
+struct RemoraRule {
+    double radius_h_hot = 2.0;   // trap radius in units of the mean hot smoothing length
+    double speed_fraction = 1.0; // the mean co-motion it implies, in units of V
+};
+
+// The main rule first, then its variants.
+std::vector<RemoraRule> remora_rules(const RemoraRule& main);
+
 class RemoraTracker {
 public:
-    RemoraTracker(std::uint64_t max_id, double speed_fraction);
+    // Counts after transient enter the time means; time_scale converts times for the outputs.
+    RemoraTracker(std::uint64_t max_id, std::vector<RemoraRule> rules, double transient,
+                  double time_scale);
 
-    // Advances every hot particle's co-moving time by dt and returns the remora count.
+    // Advances every hot particle's trapped time by dt; returns the count under the main rule.
     long update(const Particles& particles, const Box& box, const ClumpSample& clump, double dt);
 
+    // Per rule: the time mean after the transient, the maximum and the final count; and which
+    // particle remora_path.csv follows.
+    nlohmann::json summary() const;
+    // time, clump-frame position and velocity, and whether the main rule counts it then.
+    void write_path_csv(const std::filesystem::path& file) const;
+
 private:
-    std::vector<double> comoving_time_; // by particle id
-    double speed_fraction_;
+    struct PathPoint {
+        double time;
+        Vector3 offset, relative_velocity;
+        bool remora;
+    };
+    struct RuleCount {
+        RemoraRule rule;
+        std::vector<double> trapped_time; // by particle id
+        double weighted_count = 0.0;      // integral of the count over time after the transient
+        long max = 0, final = 0;
+    };
+    std::uint64_t longest_trapped_id() const;
+
+    std::vector<RuleCount> counts_;
+    std::vector<double> longest_trap_; // by particle id, main rule
+    std::unordered_map<std::uint64_t, std::vector<PathPoint>> paths_;
+    double transient_, time_scale_, measured_time_ = 0.0;
 };
 
 class RadialDistribution {

@@ -223,6 +223,7 @@ void from_json(const json& object, Scene& scene) {
     read(measurement, "transient", scene.measurement.transient);
     read(measurement, "early_duration", scene.measurement.early_duration);
     read(measurement, "local_window", scene.measurement.local_window);
+    read(measurement, "remora_radius", scene.measurement.remora_radius);
     read(measurement, "remora_speed_fraction", scene.measurement.remora_speed_fraction);
 
     scene.initial_conditions = initial_conditions_from_json(object.at("initial_conditions"));
@@ -267,6 +268,7 @@ void to_json(json& object, const Scene& scene) {
     object["measurement"] = {{"transient", scene.measurement.transient},
                              {"early_duration", scene.measurement.early_duration},
                              {"local_window", scene.measurement.local_window},
+                             {"remora_radius", scene.measurement.remora_radius},
                              {"remora_speed_fraction", scene.measurement.remora_speed_fraction}};
     object["initial_conditions"] = initial_conditions_to_json(scene.initial_conditions);
     object["output"] = {{"snapshot_times", scene.output.snapshot_times},

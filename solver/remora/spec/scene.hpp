@@ -145,10 +145,11 @@ enum class ClumpMode { free, constant_velocity };
 
 // How a drag scene's result is measured (brief, "Measurements"). Times in the scene's units.
 struct DragMeasurementConfig {
-    double transient = 0.2;              // skipped at the start of every fit and average
-    double early_duration = 0.5;         // the early-time radius R0 uses [transient, + this]
-    double local_window = 0.5;           // sliding window of the model-free R(t)
-    double remora_speed_fraction = 0.25; // remoras move with the clump to within this x V
+    double transient = 0.2;             // skipped at the start of every fit and average
+    double early_duration = 0.5;        // the early-time radius R0 uses [transient, + this]
+    double local_window = 0.5;          // sliding window of the model-free R(t)
+    double remora_radius = 2.0;         // remoras are trapped within this x h_hot
+    double remora_speed_fraction = 1.0; // and move with the clump to within this x V on average
 };
 
 struct OutputConfig {

@@ -1,0 +1,88 @@
+// The campaigns `make reproduce` runs: each loads, expands into valid scenes, and shares the
+// runs it has in common with the others, so that a reproduction runs every scene once.
+#include "remora_campaign/campaign_spec.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using remora::campaign::expand_jobs;
+using remora::campaign::Job;
+using remora::campaign::load_campaign;
+
+std::vector<Job> jobs_of(const std::string& name) {
+    return expand_jobs(load_campaign(fs::path(REMORA_CAMPAIGN_SPECS_DIR) / (name + ".json")));
+}
+
+std::set<std::string> ids_of(const std::vector<Job>& jobs) {
+    std::set<std::string> ids;
+    for (const Job& job : jobs)
+        ids.insert(job.id);
+    return ids;
+}
+
+bool contains_all(const std::set<std::string>& outer, const std::set<std::string>& inner) {
+    return std::includes(outer.begin(), outer.end(), inner.begin(), inner.end());
+}
+
+TEST(ShippedSpecs, EachExpandsIntoItsGrid) {
+    const std::map<std::string, std::size_t> sizes = {{"table2", 27},
+                                                      {"table3", 27},
+                                                      {"mach_scan", 16},
+                                                      {"symmetrisation", 4},
+                                                      {"symmetrisation_free", 12},
+                                                      {"clump_profile", 6},
+                                                      {"scheme_choices", 4},
+                                                      {"smoke", 4}};
+    for (const auto& entry : fs::directory_iterator(REMORA_CAMPAIGN_SPECS_DIR)) {
+        if (entry.path().extension() != ".json") continue;
+        const std::string name = entry.path().stem().string();
+        ASSERT_TRUE(sizes.contains(name)) << name << ": a shipped spec this test does not know";
+        const std::vector<Job> jobs = jobs_of(name);
+        EXPECT_EQ(jobs.size(), sizes.at(name)) << name;
+        EXPECT_EQ(ids_of(jobs).size(), jobs.size()) << name << ": two points are one scene";
+    }
+}
+
+TEST(ShippedSpecs, TheStudysSharedCellsAreOneRun) {
+    const std::set<std::string> table2 = ids_of(jobs_of("table2"));
+    const std::set<std::string> table3 = ids_of(jobs_of("table3"));
+    std::set<std::string> shared;
+    std::set_intersection(table2.begin(), table2.end(), table3.begin(), table3.end(),
+                          std::inserter(shared, shared.begin()));
+    EXPECT_EQ(shared.size(), 9u) << "the x1 row of Tables 2 and 3, three regimes x three seeds";
+
+    std::set<std::string> arithmetic_free;
+    for (const Job& job : jobs_of("symmetrisation_free"))
+        if (job.coordinates["symmetrisation"] == "arithmetic") arithmetic_free.insert(job.id);
+    EXPECT_EQ(arithmetic_free.size(), 3u);
+    EXPECT_TRUE(contains_all(table2, arithmetic_free));
+
+    const std::set<std::string> constant = ids_of(jobs_of("symmetrisation"));
+    const std::set<std::string> profile = ids_of(jobs_of("clump_profile"));
+    const std::set<std::string> scheme = ids_of(jobs_of("scheme_choices"));
+    std::set<std::string> common;
+    std::set_intersection(constant.begin(), constant.end(), profile.begin(), profile.end(),
+                          std::inserter(common, common.begin()));
+    ASSERT_EQ(common.size(), 1u) << "the arithmetic, compact, seed-1 Mach 1 run";
+    EXPECT_TRUE(scheme.contains(*common.begin()));
+}
+
+TEST(ShippedSpecs, MachScanPointsTravelTheSameDistance) {
+    for (const Job& job : jobs_of("mach_scan")) {
+        const double speed = job.scene["initial_conditions"]["clump"]["velocity"][0];
+        const double t_end = job.scene["integrator"]["t_end"];
+        const double transient = job.scene["measurement"]["transient"];
+        EXPECT_NEAR(speed * t_end, 500.0 * 2.0, 1e-9) << job.coordinates;
+        EXPECT_NEAR(speed * transient, 500.0 * 0.3, 1e-9) << job.coordinates;
+    }
+}
+
+} // namespace
