@@ -62,7 +62,7 @@ reproduce: build
 		tee $(RESULTS)/reproduce_time.txt
 
 campaigns: build
-	mkdir -p $(RESULTS)
+	mkdir -p $(RESULTS)/runs
 	$(BUILD_DIR)/solver/solver run solver/scenes/sod.json --out $(RESULTS)/runs/sod --overwrite --quiet
 	$(foreach spec,$(STUDY_CAMPAIGNS),$(CAMPAIGN) --db $(DATABASE) run $(spec).json $(ONLY_$(spec)) &&) true
 	$(CAMPAIGN) --db $(DATABASE) table table2.json --csv $(RESULTS)/table2.csv

@@ -232,6 +232,32 @@ TEST_F(CampaignCommand, EditedResultIsRejectedOnIngest) {
     expect_sound(4, 3);
 }
 
+TEST_F(CampaignCommand, OnlyRunsTheChosenPointsAndTheRestLater) {
+    const Outcome subset = run(options() + " run smoke.json --only 'seed=[2]' --quiet");
+    ASSERT_EQ(subset.exit_code, 0) << subset.output;
+    expect_sound(2, 2);
+    EXPECT_EQ(scalar(database, "SELECT COUNT(*) FROM campaign_jobs WHERE coordinates_json "
+                               "LIKE '%\"seed\":2%'"),
+              "2");
+    const Outcome rest = run(options() + " run smoke.json --quiet");
+    ASSERT_EQ(rest.exit_code, 0) << rest.output;
+    EXPECT_EQ(solver_calls(), 4) << "the seed-2 points were cached";
+    expect_sound(4, 4);
+}
+
+TEST_F(CampaignCommand, OnlyWithAnUnknownAxisOrValueExitsTwo) {
+    const Outcome axis = run(options() + " run smoke.json --only 'colour=[1]'");
+    EXPECT_EQ(axis.exit_code, 2);
+    EXPECT_NE(axis.output.find("no axis \"colour\""), std::string::npos) << axis.output;
+    const Outcome value = run(options() + " run smoke.json --only 'seed=[7]'");
+    EXPECT_EQ(value.exit_code, 2);
+    EXPECT_NE(value.output.find("has no value 7"), std::string::npos) << value.output;
+    const Outcome json = run(options() + " run smoke.json --only 'seed=[1'");
+    EXPECT_EQ(json.exit_code, 2);
+    EXPECT_NE(json.output.find("not JSON"), std::string::npos) << json.output;
+    EXPECT_EQ(solver_calls(), 0);
+}
+
 TEST_F(CampaignCommand, BadSpecsExitTwoNamingTheField) {
     const Outcome axis = run(options() + " run '" + (fixtures / "bad_axis.json").string() + "'");
     EXPECT_EQ(axis.exit_code, 2);
