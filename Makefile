@@ -74,6 +74,10 @@ figures: deps
 report: deps
 	$(PYTHON) results/scripts/report.py --db $(DATABASE) --figures $(RESULTS)/figures \
 		--out $(RESULTS)/REPORT.md
+ifdef QUICK
+	if [ -f results/remora.sqlite ]; then $(PYTHON) results/scripts/compare.py \
+		--full results/remora.sqlite --quick $(DATABASE) --out $(RESULTS)/COMPARISON.md; fi
+endif
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -126,18 +126,28 @@ def figure_flow(points, directory):
     save(figure, directory, "fig5_flow_in_clump_frame.png")
 
 
+def rebinned(radial, factor):
+    """Shells merged factor at a time: 1 + xi is a count over the uniform expectation, which
+    grows as the shell volume, so the merged value is the volume-weighted mean."""
+    count = len(radial["radius"]) // factor * factor
+    radius = radial["radius"][:count].reshape(-1, factor)
+    volume = radius ** 2
+    correlation = radial["correlation"][:count].reshape(-1, factor)
+    return radius.mean(axis=1), (correlation * volume).sum(axis=1) / volume.sum(axis=1)
+
+
 def figure_radial(points, directory):
     figure, axes = plt.subplots(figsize=(6, 4.5))
     for (point, label), colour in zip(regime_runs(points), ("tab:blue", "tab:red", "tab:purple")):
-        radial = study.read_csv(point.run.directory / "radial.csv")
-        axes.plot(radial["radius"], radial["correlation"], color=colour, label=label)
+        radius, correlation = rebinned(study.read_csv(point.run.directory / "radial.csv"), 4)
+        axes.plot(radius, correlation, color=colour, label=label)
         for radius, style in ((2 * point.h_ij, "--"), (2 * point.h_hot, ":")):
             axes.axvline(radius, color=colour, ls=style, lw=0.8)
     axes.axhline(1.0, color="grey", lw=0.6)
     axes.plot([], [], "k--", lw=0.8, label="2 h$_{ij}$")
     axes.plot([], [], "k:", lw=0.8, label="2 h$_{hot}$")
     axes.set(xlabel="distance from the clump's centre (Mpc)",
-             ylabel="1 + ξ(r): hot particles / uniform", xlim=(0, 0.5),
+             ylabel="1 + ξ(r): hot particles / uniform (10 kpc shells)", xlim=(0, 0.5),
              title="Radial distribution of hot particles")
     axes.legend(fontsize=8)
     save(figure, directory, "fig6_radial_distribution.png")
@@ -202,9 +212,10 @@ def figure_table(database, name, factor_axis, directory):
         ax.errorbar(factors, np.array(means)[order], yerr=np.array(scatters)[order], fmt="o-",
                     capsize=3, label="remora (mean ± seed scatter)")
         ax.plot(factors, np.array(paper_values)[order], "s--", color="k", label="study")
-        ax.set(xscale="log", xlabel=f"{factor_axis.replace('_', ' ')} ×f",
-               ylabel="R$_{eff}$ (Mpc)", title=f"{name.capitalize()}: Mach {label}")
+        ax.set(xlabel=f"{factor_axis.replace('_', ' ')} ×f", ylabel="R$_{eff}$ (Mpc)",
+               title=f"{study.table_title(name)}: Mach {label}")
         ax.set_xticks(factors, [f"{f:g}" for f in factors])
+        ax.minorticks_off()
         ax.legend(fontsize=7)
     save(figure, directory, f"{name}_comparison.png")
 

@@ -18,7 +18,6 @@ COLUMNS = [("r_eff", "r_eff_mpc", "R_eff (Mpc)"), ("r_eff_over_h_clump", "r_eff_
                                                    "R/h_clump"),
            ("r_eff_over_h_hot", "r_eff_over_h_hot", "R/h_hot"),
            ("r_eff_over_h_ij", "r_eff_over_h_ij", "R/h_ij")]
-FACTOR_AXES = {"table2": "n_hot_factor", "table3": "rho_hot_factor"}
 
 
 def g(value, digits=3):
@@ -115,7 +114,7 @@ def study_tables(report):
                "(independent glass and clump realisations) ± their sample standard deviation. "
                "'σ' is |remora − study| in units of that scatter.\n")
     disagreements = []
-    for name, factor_axis in FACTOR_AXES.items():
+    for name, factor_axis in study.FACTOR_AXES.items():
         runs = report.database.runs(name)
         if not runs:
             continue
@@ -145,7 +144,7 @@ def study_tables(report):
                                               scatter, difference, sigmas))
             row.append(len(cell.runs))
             rows.append(row)
-        report.add(f"### {name.capitalize()}\n")
+        report.add(f"### {study.table_title(name)}\n")
         head = ["Mach", "×f"]
         for key, _, title in COLUMNS:
             head += [f"{title} study", f"{title} remora"]
@@ -157,7 +156,7 @@ def study_tables(report):
                    + " (README, 'The drag scene': the Eq. 8 fit when physical, else the "
                    "early-time radius R0).\n")
         report.figure(f"{name}_comparison.png",
-                      f"{name.capitalize()}: R_eff (Mpc) against the factor ×f, per regime; "
+                      f"{study.table_title(name)}: R_eff (Mpc) against the factor ×f, per regime; "
                       "remora's mean with its seed scatter, and the study.")
     return disagreements
 
@@ -279,6 +278,9 @@ def mach_section(report):
     report.add("Against the Eq. 10 fiducial drag for R = 2 h_ij (π ρ (2 h_ij)² V², with the "
                "medium's mean h_ij):\n")
     report.add(table(["medium", "2 h_ij (Mpc)", "points above", "at M ="], fiducial_rows))
+    report.add("*The study (brief, 'The question'):* above about Mach 1 the drag matches the "
+               "swept-up-mass model with R_eff of one to two h_ij; below Mach 1 it is excessive, "
+               "R_eff exceeding even 2 h_hot.\n")
     report.figure("fig2_drag_against_mach.png",
                   "Drag force (dyne) against Mach number at constant velocity in both media, "
                   "with the Eq. 10 fiducial curves for R = 2 h_ij.")
@@ -358,8 +360,9 @@ def profile_section(report):
                "Half-mass radii after relaxation, compact / diffuse (Mpc): "
                + ", ".join(f"{a:.3f} / {b:.3f}" for a, b in half_mass) + ".\n")
     verdict = ("lowers" if np.mean(drag_ratios) < 1 else "raises")
-    report.add(f"Spreading the clump {verdict} the drag here; the study found that it lowers "
-               "it.\n")
+    report.add(f"Spreading the clump {verdict} the drag here. *The study (brief, 'The "
+               "question'):* a compact core makes the drag worse; spreading the clump over a "
+               "larger volume lowers it.\n")
     report.figure("fig_cross_sections.png",
                   "Column density of the compact and the diffuse clump (seed 1, last snapshot), "
                   "smoothed with h_ij and projected along the motion, with the 10%-of-compact-peak "
@@ -386,6 +389,9 @@ def remora_section(report, points):
     if sub and sup:
         report.add(f"Mean count below Mach 1: {np.mean(sub):.2f}; above Mach 1.2: "
                    f"{np.mean(sup):.2f}. The study finds remoras below Mach 1 and not above.\n")
+    report.add("*The study (brief, 'The question'):* remoras oscillate in the shell between "
+               "the pull of the hot gas and the push of the clump, and the viscosity locks them "
+               "into co-motion.\n")
     report.figure("fig7_remora_path.png",
                   "The path in the clump's frame of the hot particle trapped longest in the scan, "
                   "coloured by time, with the 2 h_ij and 2 h_hot circles (x along the motion).")
@@ -393,6 +399,9 @@ def remora_section(report, points):
 
 def flow_figures(report):
     report.add("## The hot gas about the clump (Figs. 4–6)\n")
+    report.add("*The study (brief, 'Measurements'):* a bow shock heats the hot gas at M ≥ 1; "
+               "below Mach 1 the heat is deposited locally. Hot particles gather in a shell just "
+               "outside 2 h_ij (the remoras), seen in the radial correlation function.\n")
     report.figure("fig4_temperature_change.png",
                   "Temperature change of the hot gas since t = 0 in a slab one h_hot thick "
                   "through the clump (last snapshot of the Mach-scan runs at M = 0.33 in the very "

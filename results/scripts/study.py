@@ -16,6 +16,7 @@ import numpy as np
 
 PAPER_DIRECTORY = Path(__file__).resolve().parents[2] / "campaign" / "specs" / "paper"
 REGIMES = {"mach_1/3": "1/3", "mach_1": "1", "mach_2": "2"}
+FACTOR_AXES = {"table2": "n_hot_factor", "table3": "rho_hot_factor"}
 
 
 @dataclass
@@ -101,6 +102,11 @@ def cells(runs, key, value):
         if measured is not None:
             cell.values.append(measured)
     return grouped
+
+
+def table_title(name):
+    """"table2" -> "Table 2"."""
+    return name.replace("table", "Table ")
 
 
 def paper_table(name):
