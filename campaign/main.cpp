@@ -1,6 +1,7 @@
 // campaign: grids of solver runs, cached in SQLite, and the paper's tables from them.
 //   campaign run SPEC [--db FILE] [--jobs N] [--only AXIS=VALUES] [--rerun-stale]
-//                [--retry-failed] [--quiet]
+//                [--retry-failed] [--quiet] [--backend local|slurm] [--partition P]
+//                [--time T] [--mem-per-cpu M] [--poll-seconds S]
 //   campaign status [CAMPAIGN] [--db FILE]
 //   campaign query "SQL" | --where KEY=VALUE [--format csv|json|table] [--db FILE]
 //   campaign table SPEC [--csv FILE] [--db FILE]
@@ -36,6 +37,20 @@ int main(int argc, char** argv) {
     run->add_option("--only", run_options.only,
                     "AXIS=VALUES: only the points whose axis takes one of these values (a JSON "
                     "value or array; repeatable)");
+    run->add_option("--backend", run_options.backend,
+                    "local: solver processes here; slurm: one Slurm job array")
+        ->check(CLI::IsMember({"local", "slurm"}))
+        ->capture_default_str();
+    run->add_option("--partition", run_options.slurm.partition,
+                    "Slurm partition (default: the spec's, else the cluster's)");
+    run->add_option("--time", run_options.slurm.time,
+                    "Slurm time limit per job (default: the spec's, else its timeout_s)");
+    run->add_option("--mem-per-cpu", run_options.slurm.mem_per_cpu,
+                    "Slurm memory per CPU, e.g. 2G (default: the spec's, else 1G)");
+    run->add_option("--poll-seconds", run_options.poll_seconds,
+                    "Seconds between two looks at the Slurm queue")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
 
     std::string status_campaign;
     CLI::App* status = app.add_subcommand("status", "Jobs by state, per campaign");

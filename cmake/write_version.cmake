@@ -5,8 +5,9 @@ execute_process(COMMAND git describe --always --dirty --tags
 if(git_failed OR describe STREQUAL "")
   set(describe "nogit")
 endif()
+# The campaign schema shapes campaign files, not what the solver computes: left out.
 file(GLOB_RECURSE sources "${SOURCE_DIR}/solver/*.hpp" "${SOURCE_DIR}/solver/*.cpp"
-     "${SOURCE_DIR}/schemas/*.json")
+     "${SOURCE_DIR}/schemas/scene.schema.json" "${SOURCE_DIR}/schemas/result.schema.json")
 list(SORT sources)
 set(digest_input "")
 foreach(source IN LISTS sources)

@@ -4,7 +4,8 @@ add_library(remora_test_support STATIC support/scenes.cpp)
 target_include_directories(remora_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(remora_test_support PUBLIC remora_solver)
 
-# One executable per suite; ctest labels select them (ctest -L unit is the quick loop).
+# One executable per suite; ctest labels select them (ctest -L unit is the quick loop). Extra
+# arguments go to gtest_discover_tests.
 function(remora_test_suite name label)
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp")
   add_executable(${name}_tests ${sources})
@@ -13,12 +14,17 @@ function(remora_test_suite name label)
     REMORA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     REMORA_SOLVER_BINARY="$<TARGET_FILE:solver>")
   add_dependencies(${name}_tests solver)
-  gtest_discover_tests(${name}_tests PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name}_tests PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60 ${ARGN})
 endfunction()
 
 remora_test_suite(unit unit)
 remora_test_suite(physics physics)
-remora_test_suite(campaign campaign)
+remora_test_suite(campaign campaign TEST_FILTER -Slurm*)
+# The Slurm backend's tests (campaign/test_slurm.cpp), labelled slurm: those that need a
+# cluster (tests/slurm/local-cluster.sh start) skip without one, and take turns on it.
+gtest_discover_tests(campaign_tests TEST_FILTER Slurm* TEST_LIST campaign_slurm_tests
+                     PROPERTIES LABELS slurm RESOURCE_LOCK local_slurm_cluster
+                     DISCOVERY_TIMEOUT 60)
 target_link_libraries(campaign_tests PRIVATE remora_campaign)
 target_compile_definitions(campaign_tests PRIVATE
   REMORA_CAMPAIGN_BINARY="$<TARGET_FILE:campaign>"

@@ -36,6 +36,8 @@ CampaignSpec load_campaign(const fs::path& file) {
     spec.zip = document.value("zip", false);
     spec.jobs = document.value("jobs", 2);
     spec.timeout_s = document.value("timeout_s", 7200.0);
+    spec.slurm = slurm_resources_from(document);
+    if (spec.slurm.time.empty()) spec.slurm.time = slurm_time_limit(spec.timeout_s);
     const fs::path directory = fs::absolute(file).parent_path();
     const fs::path base_file = directory / document.at("base_scene").get<std::string>();
     nlohmann::json base = nlohmann::json(load_scene(base_file));

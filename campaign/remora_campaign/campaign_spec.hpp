@@ -3,6 +3,7 @@
 // table it feeds. Loading validates it, resolves the base scene with every default, and
 // turns each grid point into a job whose id is the hash of its canonical scene.
 #include "remora_campaign/grid.hpp"
+#include "remora_campaign/slurm_resources.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -33,6 +34,7 @@ struct CampaignSpec {
     bool zip = false;
     int jobs = 2;
     double timeout_s = 7200.0;
+    SlurmResources slurm; // its time filled in from timeout_s when the spec gives none
     std::optional<TableSpec> table;
 };
 

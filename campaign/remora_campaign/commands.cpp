@@ -2,74 +2,18 @@
 
 #include "remora/spec/schema.hpp"
 #include "remora_campaign/campaign_spec.hpp"
-#include "remora_campaign/progress.hpp"
-#include "remora_campaign/runner.hpp"
 #include "remora_campaign/store.hpp"
 #include "remora_campaign/tables.hpp"
 
-#include <algorithm>
-#include <array>
-#include <cstdio>
-#include <ctime>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <sstream>
-#include <unistd.h>
 
 namespace remora::campaign {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path solver_of(const CommonOptions& common) {
-    if (!common.solver.empty()) return common.solver;
-    // Built side by side: build/campaign/campaign and build/solver/solver.
-    const fs::path beside =
-        fs::absolute(common.program).parent_path().parent_path() / "solver/solver";
-    if (fs::exists(beside)) return beside;
-    throw std::runtime_error("cannot find the solver binary beside " + common.program.string() +
-                             "; give it with --solver");
-}
-
-// The cache key's second half: what `solver --version` says (git describe plus a hash of
-// the sources that built it).
-std::string solver_version(const fs::path& solver) {
-    const std::string command = "'" + solver.string() + "' --version";
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) throw std::runtime_error("cannot run " + command);
-    std::array<char, 256> buffer{};
-    std::string version;
-    while (fgets(buffer.data(), buffer.size(), pipe))
-        version += buffer.data();
-    if (pclose(pipe) != 0 || version.empty()) throw std::runtime_error(command + " failed");
-    while (!version.empty() && (version.back() == '\n' || version.back() == ' '))
-        version.pop_back();
-    return version;
-}
-
-std::string host_name() {
-    std::array<char, 256> name{};
-    gethostname(name.data(), name.size() - 1);
-    return name.data();
-}
-
-// Which jobs to run now: pending and unfinished ones always, failed ones with
-// --retry-failed, stale results with --rerun-stale.
-bool needs_run(const JobRow& row, const RunOptions& options) {
-    switch (row.status) {
-    case JobStatus::pending:
-    case JobStatus::running:
-        return true;
-    case JobStatus::failed:
-    case JobStatus::timed_out:
-        return options.retry_failed;
-    case JobStatus::done:
-        return row.stale && options.rerun_stale;
-    }
-    return true;
-}
 
 std::string cell_text(const nlohmann::json& value) {
     if (value.is_string()) return value.get<std::string>();
@@ -103,119 +47,24 @@ std::string quoted(const std::string& text) {
         out += c == '\'' ? std::string("''") : std::string(1, c);
     return out + "'";
 }
-
-// The points --only keeps: for each AXIS=VALUES, those whose AXIS takes one of VALUES. An axis
-// the campaign lacks, or a value the axis lacks, is an error: it would silently drop the run.
-std::vector<Job> restrict_jobs(const CampaignSpec& spec, std::vector<Job> jobs,
-                               const std::vector<std::string>& only) {
-    for (const std::string& restriction : only) {
-        const auto equals = restriction.find('=');
-        const std::string name = restriction.substr(0, equals);
-        const auto axis = std::find_if(spec.axes.begin(), spec.axes.end(),
-                                       [&](const Axis& a) { return a.name == name; });
-        if (equals == std::string::npos || axis == spec.axes.end())
-            throw SpecError("--only " + restriction + ": campaign " + spec.name +
-                            " has no axis \"" + name + "\"");
-        nlohmann::json values;
-        try {
-            values = nlohmann::json::parse(restriction.substr(equals + 1));
-        } catch (const nlohmann::json::parse_error&) {
-            throw SpecError("--only " + restriction + ": the values are not JSON");
-        }
-        if (!values.is_array()) values = nlohmann::json::array({values});
-        for (const auto& value : values)
-            if (std::find(axis->values.begin(), axis->values.end(), value) == axis->values.end())
-                throw SpecError("--only " + restriction + ": axis " + name + " has no value " +
-                                value.dump());
-        std::erase_if(jobs, [&](const Job& job) {
-            return std::find(values.begin(), values.end(), job.coordinates.at(name)) ==
-                   values.end();
-        });
-    }
-    return jobs;
-}
-
 } // namespace
 
-int run_campaign(const CommonOptions& common, const RunOptions& options) {
-    const CampaignSpec spec = load_campaign(find_campaign_file(options.spec));
-    const std::vector<Job> jobs = restrict_jobs(spec, expand_jobs(spec), options.only);
-    const fs::path solver = solver_of(common);
-    const std::string version = solver_version(solver);
-    Store store = Store::open(common.database);
-    const ManagerLock lock(store, spec.name);
-    store.add_campaign(spec.name, spec.document.dump());
-    std::vector<JobRow> rows;
-    for (const Job& job : jobs) {
-        JobRow row;
-        row.id = job.id;
-        row.scene_json = job.scene.dump();
-        row.coordinates_json = job.coordinates.dump();
-        rows.push_back(row);
-    }
-    store.add_jobs(spec.name, rows);
-    store.requeue_running();
-
-    std::map<std::string, const Job*> by_id;
-    for (const Job& job : jobs)
-        by_id[job.id] = &job;
-    std::vector<JobToRun> to_run;
-    const fs::path work_directory = fs::absolute(common.database).parent_path() / "runs";
-    std::size_t cached = 0, stale = 0;
-    for (const JobRow& row : store.jobs(spec.name, version)) {
-        if (needs_run(row, options)) {
-            // A stale result's run directory would be taken for a finished run: rerun afresh.
-            if (row.status == JobStatus::done)
-                fs::remove_all(run_directory_of(work_directory, row.id));
-            to_run.push_back({row.id, by_id.at(row.id)->scene});
-        } else {
-            ++cached;
-            stale += row.stale;
-        }
-    }
-    RunnerOptions runner;
-    runner.solver = solver;
-    runner.work_directory = work_directory;
-    runner.jobs = options.jobs > 0 ? options.jobs : spec.jobs;
-    runner.timeout_s = spec.timeout_s;
-    CampaignProgress progress(spec.name, jobs.size(), cached, stale, runner.jobs, !options.quiet);
-    std::size_t failures = 0;
-    const std::string host = host_name();
-    run_jobs(
-        to_run, runner,
-        [&](const std::string& id) {
-            store.mark_running(id, host, static_cast<double>(std::time(nullptr)));
-            progress.started();
-        },
-        [&](const JobOutcome& outcome) {
-            bool ok = outcome.status == "done";
-            if (ok) {
-                try {
-                    store.ingest(outcome.id, outcome.run_directory, version, outcome.wall_time_s);
-                } catch (const std::exception& error) {
-                    ok = false;
-                    store.mark_failed(outcome.id, JobStatus::failed,
-                                      std::string("ingest failed: ") + error.what(),
-                                      outcome.wall_time_s);
-                }
-            } else {
-                store.mark_failed(outcome.id, parse_job_status(outcome.status), outcome.error,
-                                  outcome.wall_time_s);
-            }
-            failures += !ok;
-            progress.finished(ok, outcome.wall_time_s);
-        });
-    if (!options.quiet) std::fprintf(stderr, "\n%s\n", progress.summary().c_str());
-    return failures == 0 ? 0 : 1;
-}
-
+// Jobs by state, in the order a job goes through them; a pending job that Slurm holds is
+// queued, and the Slurm tasks of unfinished jobs are listed.
 int show_status(const CommonOptions& common, const std::string& campaign) {
     Store store = Store::open_read_only(common.database);
-    std::string sql =
-        "SELECT c.campaign, j.status, COUNT(*) AS jobs FROM campaign_jobs c JOIN jobs j ON "
-        "j.id = c.job_id";
-    if (!campaign.empty()) sql += " WHERE c.campaign = " + quoted(campaign);
-    sql += " GROUP BY c.campaign, j.status ORDER BY c.campaign, j.status";
+    std::string jobs =
+        "SELECT c.campaign, CASE WHEN j.status = 'pending' AND j.slurm_job_id IS NOT NULL THEN "
+        "'queued' ELSE j.status END AS status, CASE WHEN j.status IN ('pending', 'running') "
+        "THEN j.slurm_job_id END AS unfinished_task FROM campaign_jobs c JOIN jobs j ON j.id = "
+        "c.job_id";
+    if (!campaign.empty()) jobs += " WHERE c.campaign = " + quoted(campaign);
+    const std::string sql =
+        "SELECT campaign, status, COUNT(*) AS jobs, COALESCE(group_concat(unfinished_task, ' "
+        "'), '') AS slurm_job_ids FROM (" +
+        jobs +
+        ") GROUP BY campaign, status ORDER BY campaign, "
+        "instr('pending queued running done failed timed_out', status)";
     print_rows(store.query(sql), "table");
     return 0;
 }

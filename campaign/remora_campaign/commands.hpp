@@ -1,5 +1,7 @@
 #pragma once
 // The campaign subcommands, one function each, called by campaign/main.cpp.
+#include "remora_campaign/slurm_resources.hpp"
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -20,6 +22,9 @@ struct RunOptions {
     bool quiet = false;
     // AXIS=VALUES (a JSON value or array): run only the points whose AXIS takes one of them.
     std::vector<std::string> only;
+    std::string backend = "local";    // or "slurm"
+    SlurmResources slurm{"", "", ""}; // --partition, --time, --mem-per-cpu; empty: not given
+    double poll_seconds = 5.0;        // between two looks at the Slurm queue
 };
 
 struct QueryOptions {

@@ -34,6 +34,12 @@ void CampaignProgress::started() {
     show();
 }
 
+void CampaignProgress::note(const std::string& text) {
+    if (!enabled_) return;
+    std::fprintf(stderr, "%s%s\n", isatty(STDERR_FILENO) ? "\r\033[K" : "", text.c_str());
+    show();
+}
+
 void CampaignProgress::finished(bool ok, double wall_time_s) {
     running_ = running_ > 0 ? running_ - 1 : 0;
     (ok ? done_ : failed_) += 1;

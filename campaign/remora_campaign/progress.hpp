@@ -14,6 +14,8 @@ public:
                      int parallel, bool enabled);
 
     void started();
+    // A line of its own above the progress line ("submitted 4 jobs as Slurm array 12").
+    void note(const std::string& text);
     void finished(bool ok, double wall_time_s);
     std::string line() const;
     std::string summary() const;

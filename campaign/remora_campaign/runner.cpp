@@ -1,11 +1,8 @@
 #include "remora_campaign/runner.hpp"
 
-#include "remora_campaign/canonical.hpp"
-
 #include <chrono>
 #include <csignal>
 #include <fcntl.h>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -24,28 +21,6 @@ double unix_time() {
         .count();
 }
 
-std::string read_file(const fs::path& file) {
-    std::ifstream stream(file, std::ios::binary);
-    std::ostringstream text;
-    text << stream.rdbuf();
-    return text.str();
-}
-
-// The last lines of the solver's log: what it said when it failed.
-std::string tail_of(const fs::path& log, std::size_t lines = 8) {
-    const std::string text = read_file(log);
-    std::size_t position = text.size();
-    for (std::size_t found = 0; position > 0 && found <= lines;)
-        if (text[--position] == '\n') ++found;
-    return text.substr(position == 0 ? 0 : position + 1);
-}
-
-// Integrity stamp: a result edited after the run no longer matches.
-void stamp(const fs::path& run_directory) {
-    std::ofstream(run_directory / "result.sha256")
-        << sha256_hex(read_file(run_directory / "result.json")) << '\n';
-}
-
 struct Running {
     std::string id;
     std::chrono::steady_clock::time_point start;
@@ -53,11 +28,8 @@ struct Running {
 };
 
 pid_t start_solver(const RunnerOptions& options, const JobToRun& job) {
-    const fs::path job_directory = options.work_directory / job.id;
-    fs::create_directories(job_directory);
-    const fs::path scene_file = job_directory / "scene.json";
-    std::ofstream(scene_file) << job.scene.dump(2) << '\n';
-    const std::string log = (job_directory / "solver.log").string();
+    const fs::path scene_file = write_scene_file(options.work_directory, job.id, job.scene);
+    const std::string log = (options.work_directory / job.id / "solver.log").string();
     const pid_t child = fork();
     if (child < 0) throw std::runtime_error("cannot fork a solver process");
     if (child == 0) {
@@ -91,7 +63,7 @@ JobOutcome finish(const RunnerOptions& options, const Running& running, int wait
     } else if (WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0 &&
                fs::exists(outcome.run_directory / "result.json")) {
         outcome.status = "done";
-        stamp(outcome.run_directory);
+        stamp_result(outcome.run_directory);
     } else {
         outcome.status = "failed";
         std::ostringstream reason;
@@ -99,16 +71,12 @@ JobOutcome finish(const RunnerOptions& options, const Running& running, int wait
             reason << "solver killed by signal " << WTERMSIG(wait_status);
         else
             reason << "solver exited with code " << WEXITSTATUS(wait_status);
-        outcome.error = reason.str() + ": " + tail_of(log);
+        outcome.error = reason.str() + ": " + log_tail(log);
     }
     return outcome;
 }
 
 } // namespace
-
-fs::path run_directory_of(const fs::path& work_directory, const std::string& id) {
-    return work_directory / id / "run";
-}
 
 void run_jobs(const std::vector<JobToRun>& jobs, const RunnerOptions& options,
               const std::function<void(const std::string&)>& on_started,
@@ -119,8 +87,7 @@ void run_jobs(const std::vector<JobToRun>& jobs, const RunnerOptions& options,
         while (next < jobs.size() && static_cast<int>(running.size()) < options.jobs) {
             const JobToRun& job = jobs[next++];
             const fs::path complete = run_directory_of(options.work_directory, job.id);
-            if (fs::exists(complete / "result.json")) { // finished before the manager died
-                if (!fs::exists(complete / "result.sha256")) stamp(complete);
+            if (stamp_if_complete(complete)) { // finished before the manager died
                 on_finished({job.id, "done", "", 0.0, unix_time(), complete});
                 continue;
             }

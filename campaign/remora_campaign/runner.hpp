@@ -3,6 +3,8 @@
 // crash in one never takes down the others or the manager. A job writes into
 // WORK/<id>/run, which the solver creates whole or not at all; the manager then stamps
 // result.sha256 beside result.json and hands the directory over for ingest.
+#include "remora_campaign/job_directory.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -20,7 +22,7 @@ struct JobToRun {
 struct JobOutcome {
     std::string id;
     std::string status; // done, failed or timed_out
-    std::string error;  // the solver's last words on failure
+    std::string error;  // why it failed, with the solver's last words
     double wall_time_s = 0.0;
     double started_at = 0.0; // Unix time
     std::filesystem::path run_directory;
@@ -32,10 +34,6 @@ struct RunnerOptions {
     int jobs = 2;
     double timeout_s = 7200.0;
 };
-
-// The run directory a job's results live in.
-std::filesystem::path run_directory_of(const std::filesystem::path& work_directory,
-                                       const std::string& id);
 
 // Runs every job and calls on_started / on_finished from the calling thread, in the order
 // things happen. A job whose run directory is already complete (a manager killed after the

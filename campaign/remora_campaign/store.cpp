@@ -199,14 +199,17 @@ std::vector<JobRow> Store::jobs(const std::string& campaign,
                                 const std::string& current_solver_version) {
     // Link order is the order the grid was expanded in.
     auto statement = database_.prepare(
-        "SELECT j.id, j.scene_json, l.coordinates_json, j.status, r.solver_version "
+        "SELECT j.id, j.scene_json, l.coordinates_json, j.status, r.solver_version, "
+        "j.slurm_job_id "
         "FROM campaign_jobs l JOIN jobs j ON j.id = l.job_id "
         "LEFT JOIN results r ON r.job_id = j.id WHERE l.campaign = ?1 ORDER BY l.rowid");
     statement.bind_all(campaign);
     std::vector<JobRow> rows;
     while (statement.step()) {
-        JobRow row{statement.column_text(0), statement.column_text(1), statement.column_text(2),
-                   parse_job_status(statement.column_text(3)), statement.column_optional_text(4)};
+        JobRow row{statement.column_text(0),          statement.column_text(1),
+                   statement.column_text(2),          parse_job_status(statement.column_text(3)),
+                   statement.column_optional_text(4), false,
+                   statement.column_optional_text(5)};
         row.stale =
             row.result_solver_version && *row.result_solver_version != current_solver_version;
         rows.push_back(std::move(row));
@@ -214,14 +217,30 @@ std::vector<JobRow> Store::jobs(const std::string& campaign,
     return rows;
 }
 
-void Store::mark_running(const std::string& job_id, const std::string& host, double started_at) {
+void Store::mark_running(const std::string& job_id, const std::string& host, double started_at,
+                         const std::optional<std::string>& slurm_job_id) {
     auto statement = database_.prepare(
         "UPDATE jobs SET status = 'running', host = ?2, "
         "started_at = strftime('%Y-%m-%dT%H:%M:%fZ', ?3, 'unixepoch'), finished_at = NULL, "
-        "wall_time_s = NULL, error_text = NULL, attempts = attempts + 1 WHERE id = ?1");
-    statement.bind_all(job_id, host, started_at).run();
+        "wall_time_s = NULL, error_text = NULL, attempts = attempts + 1, slurm_job_id = ?4 "
+        "WHERE id = ?1");
+    statement.bind_all(job_id, host, started_at, slurm_job_id).run();
     if (database_.changes() != 1)
         throw std::runtime_error("unknown job " + job_id + " in " + file().string());
+}
+
+void Store::mark_submitted(const std::vector<std::pair<std::string, std::string>>& job_and_task) {
+    sqlite::Transaction transaction(database_);
+    auto statement = database_.prepare(
+        "UPDATE jobs SET status = 'pending', slurm_job_id = ?2, host = NULL, started_at = NULL, "
+        "finished_at = NULL, wall_time_s = NULL, error_text = NULL WHERE id = ?1");
+    for (const auto& [job_id, task_id] : job_and_task) {
+        statement.bind_all(job_id, task_id).run();
+        if (database_.changes() != 1)
+            throw std::runtime_error("unknown job " + job_id + " in " + file().string());
+        statement.reset();
+    }
+    transaction.commit();
 }
 
 void Store::mark_failed(const std::string& job_id, JobStatus status, const std::string& error_text,
@@ -238,7 +257,8 @@ void Store::mark_failed(const std::string& job_id, JobStatus status, const std::
 }
 
 long long Store::requeue_running() {
-    database_.execute("UPDATE jobs SET status = 'pending' WHERE status = 'running'");
+    database_.execute(
+        "UPDATE jobs SET status = 'pending' WHERE status = 'running' AND slurm_job_id IS NULL");
     return database_.changes();
 }
 

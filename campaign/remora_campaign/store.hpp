@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace remora::campaign {
@@ -30,6 +31,7 @@ struct JobRow {
     JobStatus status = JobStatus::pending;
     std::optional<std::string> result_solver_version; // of the stored result, if any
     bool stale = false; // a stored result from a solver other than the current one
+    std::optional<std::string> slurm_job_id; // <array>_<index> of its last Slurm task
 };
 
 struct JobState {
@@ -61,11 +63,17 @@ public:
     std::vector<JobRow> jobs(const std::string& campaign,
                              const std::string& current_solver_version);
 
-    // started_at is Unix time in seconds, as the runner measures it.
-    void mark_running(const std::string& job_id, const std::string& host, double started_at);
+    // started_at is Unix time in seconds, as the runner measures it. A job run by the local
+    // backend has no Slurm task: slurm_job_id is cleared unless given.
+    void mark_running(const std::string& job_id, const std::string& host, double started_at,
+                      const std::optional<std::string>& slurm_job_id = std::nullopt);
+    // Jobs just submitted to Slurm, with their tasks (<array>_<index>), in one transaction:
+    // pending again (queued) until their task is seen running.
+    void mark_submitted(const std::vector<std::pair<std::string, std::string>>& job_and_task);
     void mark_failed(const std::string& job_id, JobStatus status, const std::string& error_text,
                      double wall_time_s);
-    // Jobs left running by a manager that died are unfinished: back to pending.
+    // Jobs left running by a manager that died are unfinished: back to pending. Jobs running
+    // as Slurm tasks are left alone: they outlive their manager.
     long long requeue_running();
 
     // Records a finished run from its directory (result.json, result.sha256 and clump.csv):

@@ -1,6 +1,8 @@
 // The campaign binary end to end on the smoke campaign: runs and caches, a cache hit runs no
 // solver, a killed manager resumes without duplicates, a second manager is refused, a failing
 // job is recorded and the campaign goes on, an edited result is rejected, bad specs exit 2.
+#include "campaign_process.hpp"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -18,38 +20,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string campaign_binary = REMORA_CAMPAIGN_BINARY;
-const std::string solver_binary = REMORA_SOLVER_BINARY;
-const fs::path fixtures = fs::path(REMORA_SOURCE_DIR) / "tests/fixtures/campaigns";
-
-struct Outcome {
-    int exit_code;
-    std::string output;
-};
+using namespace remora::campaign_test;
 
 Outcome run(const std::string& arguments) {
-    const std::string command = campaign_binary + " " + arguments + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    std::string output;
-    char buffer[512];
-    while (fgets(buffer, sizeof buffer, pipe))
-        output += buffer;
-    const int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
-// One SQL value as text.
-std::string scalar(const fs::path& database, const std::string& sql) {
-    sqlite3* handle = nullptr;
-    sqlite3_open_v2(database.c_str(), &handle, SQLITE_OPEN_READONLY, nullptr);
-    sqlite3_stmt* statement = nullptr;
-    sqlite3_prepare_v2(handle, sql.c_str(), -1, &statement, nullptr);
-    std::string value;
-    if (sqlite3_step(statement) == SQLITE_ROW && sqlite3_column_text(statement, 0))
-        value = reinterpret_cast<const char*>(sqlite3_column_text(statement, 0));
-    sqlite3_finalize(statement);
-    sqlite3_close(handle);
-    return value;
+    return run_shell(campaign_binary + " " + arguments);
 }
 
 class CampaignCommand : public ::testing::Test {
