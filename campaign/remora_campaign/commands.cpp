@@ -50,17 +50,16 @@ std::string quoted(const std::string& text) {
 } // namespace
 
 // Jobs by state, in the order a job goes through them; a pending job that Slurm holds is
-// queued, and the Slurm tasks of unfinished jobs are listed.
+// queued, and each state lists the Slurm tasks of its jobs (none for local runs).
 int show_status(const CommonOptions& common, const std::string& campaign) {
     Store store = Store::open_read_only(common.database);
     std::string jobs =
         "SELECT c.campaign, CASE WHEN j.status = 'pending' AND j.slurm_job_id IS NOT NULL THEN "
-        "'queued' ELSE j.status END AS status, CASE WHEN j.status IN ('pending', 'running') "
-        "THEN j.slurm_job_id END AS unfinished_task FROM campaign_jobs c JOIN jobs j ON j.id = "
-        "c.job_id";
+        "'queued' ELSE j.status END AS status, j.slurm_job_id AS task FROM campaign_jobs c "
+        "JOIN jobs j ON j.id = c.job_id";
     if (!campaign.empty()) jobs += " WHERE c.campaign = " + quoted(campaign);
     const std::string sql =
-        "SELECT campaign, status, COUNT(*) AS jobs, COALESCE(group_concat(unfinished_task, ' "
+        "SELECT campaign, status, COUNT(*) AS jobs, COALESCE(group_concat(task, ' "
         "'), '') AS slurm_job_ids FROM (" +
         jobs +
         ") GROUP BY campaign, status ORDER BY campaign, "
