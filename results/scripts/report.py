@@ -199,7 +199,7 @@ def disagreement_section(report, disagreements):
             "- **The study has one run per cell.** Its own ×1 rows of Tables 2 and 3 describe "
             f"the same setup and differ by {min(x1_differences):.0%}–{max(x1_differences):.0%}; "
             "that is the study's unmeasured scatter, and σ here counts remora's only.")
-    slopes = []
+    slopes, shallower = [], True
     for regime, label in study.REGIMES.items():
         remora_runs = [r for r in report.database.runs("table2")
                        if r.coordinates["mach"] == regime and r.drag["r_eff"]]
@@ -211,12 +211,25 @@ def disagreement_section(report, disagreements):
         rows = [row for row in paper2 if row["mach"] == label]
         paper_slope = np.polyfit(np.log([float(row["n_hot_factor"]) for row in rows]),
                                  np.log([float(row["r_eff_mpc"]) for row in rows]), 1)[0]
-        slopes.append(f"Mach {label}: remora {remora_slope:+.2f}, study {paper_slope:+.2f}")
+        h_slope = np.polyfit(np.log(factors), np.log([r.drag["h_ij"] for r in remora_runs]),
+                             1)[0]
+        slopes.append(f"Mach {label}: remora {remora_slope:+.2f}, study {paper_slope:+.2f}, "
+                      f"remora's h_ij {h_slope:+.2f}")
+        shallower &= remora_slope > max(paper_slope, h_slope)
     if slopes:
-        report.add(
-            "- **The trend with the hot particle count.** R_eff ∝ (×f)^k over Table 2, fitted "
-            "in log space: " + "; ".join(slopes) + ". Where remora's k is the shallower, its "
-            "cells sit below the study's at ×1 and above it at ×5.")
+        floor = max(r.drag["h_clump"] / r.scene["sph"]["h_min"] for r in runs)
+        text = ("- **The trend with the hot particle count.** R_eff ∝ (×f)^k over Table 2, "
+                "fitted in log space: " + "; ".join(slopes) + ". An R_eff that scaled with "
+                "h_ij, as the study argues, would follow h_ij's exponent. ")
+        if shallower:
+            text += ("In every regime remora's k is shallower than both the study's and "
+                     "h_ij's: its R_eff is tied more to the clump, whose h stays within "
+                     f"{floor - 1:.1%} of the h_min floor in every run, than to the hot "
+                     "particles; so its Δ against the study rises from ×1 to ×5.")
+        else:
+            text += ("remora's k is not everywhere shallower than the study's and h_ij's; "
+                     f"h_clump stays within {floor - 1:.1%} of the h_min floor in every run.")
+        report.add(text)
     report.add(
         "- **The clump's compactness.** The relaxed clump's size sets how much of it a hot "
         "particle sees within 2 h_ij; the compact-against-diffuse experiment below measures how "
