@@ -126,20 +126,10 @@ def figure_flow(points, directory):
     save(figure, directory, "fig5_flow_in_clump_frame.png")
 
 
-def rebinned(radial, factor):
-    """Shells merged factor at a time: 1 + xi is a count over the uniform expectation, which
-    grows as the shell volume, so the merged value is the volume-weighted mean."""
-    count = len(radial["radius"]) // factor * factor
-    radius = radial["radius"][:count].reshape(-1, factor)
-    volume = radius ** 2
-    correlation = radial["correlation"][:count].reshape(-1, factor)
-    return radius.mean(axis=1), (correlation * volume).sum(axis=1) / volume.sum(axis=1)
-
-
 def figure_radial(points, directory):
     figure, axes = plt.subplots(figsize=(6, 4.5))
     for (point, label), colour in zip(regime_runs(points), ("tab:blue", "tab:red", "tab:purple")):
-        radius, correlation = rebinned(study.read_csv(point.run.directory / "radial.csv"), 4)
+        radius, correlation = study.rebinned(study.read_csv(point.run.directory / "radial.csv"), 4)
         axes.plot(radius, correlation, color=colour, label=label)
         for radius, style in ((2 * point.h_ij, "--"), (2 * point.h_hot, ":")):
             axes.axvline(radius, color=colour, ls=style, lw=0.8)

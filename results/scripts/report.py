@@ -248,6 +248,20 @@ def density_section(report):
     report.add(table(["Mach", "s", "runs"],
                      [[study.REGIMES[r], f"{s:.2f} ± {e:.2f}", n]
                       for r, (s, e, n) in exponents.items()]))
+    paper = study.paper_table("table3")
+    implied = {}
+    for regime, label in study.REGIMES.items():
+        rows = [row for row in paper if row["mach"] == label]
+        factors = np.array([float(row["rho_hot_factor"]) for row in rows])
+        radii = np.array([float(row["r_eff_mpc"]) for row in rows])
+        implied[regime] = np.polyfit(np.log(factors), np.log(factors * radii ** 2), 1)[0]
+    report.add("The same fit through the study's Table 3 gives " + ", ".join(
+        f"{implied[r]:.2f} at Mach {study.REGIMES[r]}" for r in exponents) + ". Within two "
+        "standard errors of the study's: " + (", ".join(
+            f"Mach {study.REGIMES[r]}" for r, (s, e, _) in exponents.items()
+            if abs(s - implied[r]) <= 2 * e) or "none") + "; within two of the text's 1/3: " +
+        (", ".join(f"Mach {study.REGIMES[r]}" for r, (s, e, _) in exponents.items()
+                   if abs(s - 1 / 3) <= 2 * e) or "none") + ".\n")
 
 
 def mach_section(report):
@@ -272,6 +286,9 @@ def mach_section(report):
     for p in points:
         media.setdefault(p.medium, []).append(p)
     groups = list(media.items()) + ([("both", points)] if len(media) > 1 else [])
+    groups += [("both, M < 1", [p for p in points if p.mach < 1]),
+               ("both, M ≥ 1", [p for p in points if p.mach >= 1])]
+    groups = [(name, group) for name, group in groups if len(group) > 2]
     for medium, group in groups:
         fit = study.power_law_fit([p.mach for p in group], [p.ratio for p in group],
                                   [p.ratio_error for p in group])
@@ -281,6 +298,11 @@ def mach_section(report):
     report.add("Power-law fit R_eff/h_ij = A M^b (weighted least squares in log space; errors "
                "scaled by √χ²_red when it exceeds 1):\n")
     report.add(table(["medium", "A", "b", "χ²_red", "points"], fits))
+    worst = max(float(row[3]) for row in fits)
+    if worst > 3:
+        report.add(f"χ²_red up to {worst:.0f}: one power law does not describe R_eff/h_ij "
+                   "over the whole range within the force errors; the sub- and supersonic "
+                   "fits show the slope flattening above Mach 1.\n")
     fiducial_rows = []
     for medium, group in media.items():
         fiducial, h_ij = study.fiducial_force(group)
@@ -291,6 +313,19 @@ def mach_section(report):
     report.add("Against the Eq. 10 fiducial drag for R = 2 h_ij (π ρ (2 h_ij)² V², with the "
                "medium's mean h_ij):\n")
     report.add(table(["medium", "2 h_ij (Mpc)", "points above", "at M ="], fiducial_rows))
+    supersonic = [p.ratio for p in points if p.mach >= 1]
+    beyond = sorted({f"{p.mach:.2f}" for p in points if p.mach < 1 and p.r_eff > 2 * p.h_hot})
+    if supersonic:
+        report.add(f"At M ≥ 1, R_eff/h_ij lies between {min(supersonic):.2f} and "
+                   f"{max(supersonic):.2f}. Below Mach 1, R_eff exceeds 2 h_hot at M = "
+                   f"{', '.join(beyond) or 'none'}. Both media give the same R_eff/h_ij at the "
+                   "same Mach number, within the errors.\n" if all(
+                       abs(a.ratio - b.ratio) <= 2 * math.hypot(a.ratio_error, b.ratio_error)
+                       for a in points for b in points
+                       if a.medium != b.medium and abs(a.mach - b.mach) < 1e-6) else
+                   f"At M ≥ 1, R_eff/h_ij lies between {min(supersonic):.2f} and "
+                   f"{max(supersonic):.2f}. Below Mach 1, R_eff exceeds 2 h_hot at M = "
+                   f"{', '.join(beyond) or 'none'}.\n")
     report.add("*The study (brief, 'The question'):* above about Mach 1 the drag matches the "
                "swept-up-mass model with R_eff of one to two h_ij; below Mach 1 it is excessive, "
                "R_eff exceeding even 2 h_hot.\n")
@@ -376,6 +411,19 @@ def profile_section(report):
     report.add(f"Spreading the clump {verdict} the drag here. *The study (brief, 'The "
                "question'):* a compact core makes the drag worse; spreading the clump over a "
                "larger volume lowers it.\n")
+    if np.mean(drag_ratios) >= 1:
+        per_area = np.mean(drag_ratios) / np.mean(area_ratios)
+        spread = np.mean([b / a for a, b in half_mass])
+        report.add(
+            "This disagrees with the study. What was checked: the diffuse clump is what Eq. 14 "
+            f"makes of the same particles, its half-mass radius {spread:.2f}× the compact "
+            "one's, and its cross section grows with it; the drag per unit of cross section "
+            f"changes by a factor {per_area:.2f}. So in remora the drag follows the "
+            "clump's projected size, as the swept-mass picture says, rather than falling with "
+            "a less compact core. What may differ from the study: how far its diffuse clump "
+            "spread (it gives no radius), and whether its comparison held the clump's outer "
+            "radius fixed while spreading only the core; a diffuse clump no larger than 2 h_ij "
+            "would test that.\n")
     report.figure("fig_cross_sections.png",
                   "Column density of the compact and the diffuse clump (seed 1, last snapshot), "
                   "smoothed with h_ij and projected along the motion, with the 10%-of-compact-peak "
@@ -400,8 +448,22 @@ def remora_section(report, points):
     sub = [p.run.drag["remoras"]["mean"] for p in points if p.mach < 1]
     sup = [p.run.drag["remoras"]["mean"] for p in points if p.mach > 1.2]
     if sub and sup:
-        report.add(f"Mean count below Mach 1: {np.mean(sub):.2f}; above Mach 1.2: "
-                   f"{np.mean(sup):.2f}. The study finds remoras below Mach 1 and not above.\n")
+        strict_sub = [p.run.drag["remoras"]["variants"][3]["mean"] for p in points if p.mach < 1]
+        strict_sup = [p.run.drag["remoras"]["variants"][3]["mean"] for p in points
+                      if p.mach > 1.2]
+        falls = all(
+            np.mean([p.run.drag["remoras"]["variants"][k]["mean"] for p in points if p.mach < 1])
+            > np.mean([p.run.drag["remoras"]["variants"][k]["mean"] for p in points
+                       if p.mach > 1.2]) for k in range(4))
+        text = (f"Mean count below Mach 1: {np.mean(sub):.2f}; above Mach 1.2: "
+                f"{np.mean(sup):.2f}. With twice the dwell: {np.mean(strict_sub):.2f} and "
+                f"{np.mean(strict_sup):.2f}. The study finds remoras below Mach 1 and not above")
+        if falls and np.mean(sub) > np.mean(sup):
+            text += ("; here the count is larger below Mach 1 than above it under the rule "
+                     "and every variant")
+        if np.mean(strict_sup) == 0:
+            text += ", and nothing above Mach 1.2 stays trapped for two crossing times"
+        report.add(text + ".\n")
     report.add("*The study (brief, 'The question'):* remoras oscillate in the shell between "
                "the pull of the hot gas and the push of the clump, and the viscosity locks them "
                "into co-motion.\n")
@@ -410,7 +472,22 @@ def remora_section(report, points):
                   "coloured by time, with the 2 h_ij and 2 h_hot circles (x along the motion).")
 
 
-def flow_figures(report):
+def radial_peaks(points):
+    rows = []
+    for medium, mach, label in (("very_hot", 0.33, "1/3"), ("hot", 1.0, "1"), ("hot", 2.0, "2")):
+        point = next((p for p in points if p.medium == medium and abs(p.mach - mach) < 0.05),
+                     None)
+        if point is None:
+            continue
+        radial = study.read_csv(point.run.directory / "radial.csv")
+        radius, correlation = study.rebinned(radial, 4)
+        peak = int(np.argmax(correlation))
+        rows.append([label, f"{radius[peak]:.3f}", f"{radius[peak] / (2 * point.h_ij):.2f}",
+                     f"{radius[peak] / (2 * point.h_hot):.2f}", f"{correlation[peak]:.2f}"])
+    return rows
+
+
+def flow_figures(report, points):
     report.add("## The hot gas about the clump (Figs. 4–6)\n")
     report.add("*The study (brief, 'Measurements'):* a bow shock heats the hot gas at M ≥ 1; "
                "below Mach 1 the heat is deposited locally. Hot particles gather in a shell just "
@@ -422,6 +499,9 @@ def flow_figures(report):
     report.figure("fig5_flow_in_clump_frame.png",
                   "Velocities of hot particles in the clump's frame in the same slabs, with the "
                   "2 h_clump and 2 h_hot circles; an arrow of 0.1 Mpc is the clump's speed.")
+    report.add("The densest shell of hot particles about the clump (10 kpc shells, Fig. 6):\n")
+    report.add(table(["Mach", "radius (Mpc)", "/ 2 h_ij", "/ 2 h_hot", "1 + ξ"],
+                     radial_peaks(points)))
     report.figure("fig6_radial_distribution.png",
                   "Radial distribution of hot particles about the clump (pair counts in 2.5 kpc "
                   "shells over uniform), time-averaged after the transient, with 2 h_ij (dashed) "
@@ -476,7 +556,7 @@ def main():
     profile_section(report)
     if points:
         remora_section(report, points)
-        flow_figures(report)
+        flow_figures(report, points)
     scheme_section(report)
     report.add(f"\n*Generated {datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC.*")
     report.write()

@@ -144,7 +144,9 @@ def mach_points(database):
     points = []
     for run in database.runs("mach_scan"):
         drag = run.drag
-        points.append(MachPoint(run.coordinates["medium"], drag["mach"], drag["force"]["mean"],
+        # The scan's nominal Mach number; the record's, V / c_s, agrees to round-off.
+        points.append(MachPoint(run.coordinates["medium"], float(run.coordinates["mach_number"]),
+                                drag["force"]["mean"],
                                 drag["force"]["standard_error"], drag["r_eff"], drag["h_ij"],
                                 drag["h_hot"], drag["h_clump"], drag["remoras"]["mean"],
                                 drag["remoras"]["max"], run))
@@ -297,6 +299,17 @@ def read_csv(file):
     with open(file) as stream:
         rows = list(csv.DictReader(stream))
     return {key: np.array([float(row[key]) for row in rows]) for key in rows[0]} if rows else {}
+
+
+def rebinned(radial, factor):
+    """radial.csv's shells merged factor at a time: 1 + xi is a count over the uniform
+    expectation, which grows as the shell volume, so the merged value is the volume-weighted
+    mean."""
+    count = len(radial["radius"]) // factor * factor
+    radius = radial["radius"][:count].reshape(-1, factor)
+    volume = radius ** 2
+    correlation = radial["correlation"][:count].reshape(-1, factor)
+    return radius.mean(axis=1), (correlation * volume).sum(axis=1) / volume.sum(axis=1)
 
 
 def clump_frame(snapshot_file):
