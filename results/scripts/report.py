@@ -194,6 +194,21 @@ def disagreement_section(report, disagreements):
             f"{max(fit_over_early):.2f}): the choice of estimator alone moves R_eff by that much, "
             "more than the seed scatter.")
     report.add(estimator_text)
+    mixed = []
+    for name, axis in study.FACTOR_AXES.items():
+        for coordinates, cell in study.cells(report.database.runs(name), "r_eff",
+                                             lambda r: r.drag["r_eff"]).items():
+            estimators = {r.drag["estimator"] for r in cell.runs}
+            if len(estimators) > 1:
+                c = dict(coordinates)
+                values = ", ".join(f"seed {r.coordinates['seed']}: {g(r.drag['r_eff'])} "
+                                   f"({r.drag['estimator']})" for r in cell.runs)
+                mixed.append(f"{study.table_title(name)} Mach {study.REGIMES[c['mach']]} "
+                             f"×{g(c[axis])} ({values})")
+    if mixed:
+        report.add("- **Mixed estimators within a cell.** Where one seed's fit passes the "
+                   "physical checks and the others' do not, the cell mixes two estimators, which "
+                   "adds to its scatter: " + "; ".join(mixed) + ".")
     if x1_differences:
         report.add(
             "- **The study has one run per cell.** Its own ×1 rows of Tables 2 and 3 describe "
