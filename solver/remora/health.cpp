@@ -1,7 +1,9 @@
 #include "remora/health.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace remora {
 
@@ -22,6 +24,25 @@ std::string value_text(double value) {
     return text.str();
 }
 
+// Fields that sum over neighbour pairs: a bad value in one particle reaches its neighbours'
+// entries in these within the same force evaluation, so they are checked after every field of
+// the particles' own state, and the message names the particle where the fault arose.
+bool sums_over_pairs(Field field) {
+    switch (field) {
+    case Field::acceleration_x:
+    case Field::acceleration_y:
+    case Field::acceleration_z:
+    case Field::internal_energy_rate:
+    case Field::max_viscous_mu:
+    case Field::velocity_divergence:
+    case Field::velocity_curl:
+    case Field::balsara_factor:
+        return true;
+    default:
+        return false;
+    }
+}
+
 } // namespace
 
 NumericalError::NumericalError(std::uint64_t particle_id_, long step_, const std::string& quantity_,
@@ -31,7 +52,10 @@ NumericalError::NumericalError(std::uint64_t particle_id_, long step_, const std
 
 void check_particles(const Particles& particles, long step) {
     const auto& ids = particles.ids();
-    for (const Field field : particles.enabled_fields()) {
+    std::vector<Field> fields = particles.enabled_fields();
+    std::stable_partition(fields.begin(), fields.end(),
+                          [](Field field) { return !sums_over_pairs(field); });
+    for (const Field field : fields) {
         const auto& values = particles[field];
         const std::string name(field_name(field));
         for (std::size_t i = 0; i < values.size(); ++i) {

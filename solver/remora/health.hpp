@@ -20,7 +20,9 @@ public:
 };
 
 // Checks every enabled field for NaN/Inf, and density > 0, internal energy >= 0 and
-// smoothing length > 0. Throws NumericalError for the first bad particle found.
+// smoothing length > 0. Throws NumericalError for the first bad particle found, looking at the
+// particles' own state before the pair sums (accelerations, du/dt, ...) that a bad value
+// spreads to.
 void check_particles(const Particles& particles, long step);
 
 } // namespace remora

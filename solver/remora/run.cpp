@@ -22,6 +22,7 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <sstream>
 
 namespace remora {
 
@@ -78,10 +79,13 @@ double choose_dt(const Scene& scene, const Simulation& simulation,
     if (!std::isfinite(dt))
         throw NumericalError(id, simulation.steps(), "time_step",
                              "is unbounded: no force acts and no t_end is set");
-    if (limit.dt < scene.integrator.dt_min)
-        throw NumericalError(id, simulation.steps(), "time_step",
-                             "fell to " + std::to_string(limit.dt) + ", below dt_min (" +
-                                 limit.criterion + " limit)");
+    if (limit.dt < scene.integrator.dt_min) {
+        // In %g form: std::to_string's six fixed decimals print 1e-13 as 0.000000.
+        std::ostringstream problem;
+        problem << "fell to " << limit.dt << ", below dt_min = " << scene.integrator.dt_min << " ("
+                << limit.criterion << " limit)";
+        throw NumericalError(id, simulation.steps(), "time_step", problem.str());
+    }
     return dt;
 }
 

@@ -1,12 +1,11 @@
 // The solver binary on bad input: exit code 2, a message naming the file, the field and the
 // reason, and no output directory (neither --out nor a .NAME.partial-* sibling) left behind.
+#include "support/solver_process.hpp"
+
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -37,63 +36,10 @@ constexpr const char* tiny_scene = R"({
   "output": {"snapshot_times": [0.0]}
 })";
 
-struct SolverOutcome {
-    int exit_code = -1; // -1 when the solver did not exit normally (a signal)
-    std::string error_output;
-};
-
-// Runs the solver with the given arguments; stdout is discarded, stderr captured.
-SolverOutcome run_solver(const std::vector<std::string>& arguments) {
-    std::vector<std::string> words = {REMORA_SOLVER_BINARY};
-    words.insert(words.end(), arguments.begin(), arguments.end());
-    std::vector<char*> argv;
-    for (std::string& word : words)
-        argv.push_back(word.data());
-    argv.push_back(nullptr);
-
-    std::array<int, 2> pipe_ends{};
-    if (pipe(pipe_ends.data()) != 0) return {};
-    const pid_t child = fork();
-    if (child == 0) {
-        const int null_device = open("/dev/null", O_WRONLY);
-        dup2(null_device, STDOUT_FILENO);
-        dup2(pipe_ends[1], STDERR_FILENO);
-        close(pipe_ends[0]);
-        close(pipe_ends[1]);
-        execv(argv[0], argv.data());
-        _exit(127);
-    }
-    close(pipe_ends[1]);
-    SolverOutcome outcome;
-    std::array<char, 4096> buffer{};
-    ssize_t count = 0;
-    while ((count = read(pipe_ends[0], buffer.data(), buffer.size())) > 0)
-        outcome.error_output.append(buffer.data(), static_cast<std::size_t>(count));
-    close(pipe_ends[0]);
-    int status = 0;
-    if (child > 0 && waitpid(child, &status, 0) == child && WIFEXITED(status))
-        outcome.exit_code = WEXITSTATUS(status);
-    return outcome;
-}
-
-std::vector<std::string> entry_names(const fs::path& directory) {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(directory))
-        names.push_back(entry.path().filename().string());
-    return names;
-}
-
-// Names of the staging directories the solver would leave beside `out` if it failed uncleanly.
-std::vector<std::string> partial_siblings(const fs::path& out) {
-    const std::string prefix = "." + out.filename().string() + ".partial-";
-    std::vector<std::string> found;
-    std::error_code ignored;
-    for (const auto& entry : fs::directory_iterator(out.parent_path(), ignored)) {
-        const std::string name = entry.path().filename().string();
-        if (name.rfind(prefix, 0) == 0) found.push_back(name);
-    }
-    return found;
-}
+using remora::testing::entry_names;
+using remora::testing::partial_siblings;
+using remora::testing::run_solver;
+using remora::testing::SolverOutcome;
 
 std::string read_text(const fs::path& file) {
     std::ifstream stream(file);

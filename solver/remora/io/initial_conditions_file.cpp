@@ -140,9 +140,13 @@ Particles read_initial_conditions(const std::filesystem::path& file, const Box& 
     store_vectors(particles, velocities, {Field::velocity_x, Field::velocity_y, Field::velocity_z});
     store(particles, Field::mass, std::move(masses));
     store(particles, Field::internal_energy, std::move(energies));
-    if (gas.contains("SmoothingLength"))
-        store(particles, Field::smoothing_length,
-              read_column(gas, "SmoothingLength", count, 1, ids));
+    // Zero is the solver's "no guess, start from the mean density"; a negative length is not
+    // data, and left alone it would be silently replaced by that guess.
+    if (gas.contains("SmoothingLength")) {
+        Column smoothing_lengths = read_column(gas, "SmoothingLength", count, 1, ids);
+        require(smoothing_lengths, ids, is_non_negative, "a non-negative smoothing length");
+        store(particles, Field::smoothing_length, std::move(smoothing_lengths));
+    }
     return particles;
 }
 

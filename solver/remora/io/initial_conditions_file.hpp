@@ -14,8 +14,8 @@ namespace remora {
 // integer type. Returns particles with position_*, velocity_*, mass and internal_energy (and
 // smoothing_length if present) enabled and the ids set. Throws std::runtime_error for a missing,
 // non-HDF5 or truncated file, a missing group or dataset, a wrong shape or element type, zero
-// particles, NaN or Inf, a mass <= 0, an internal energy < 0, a negative or duplicate id, or (on
-// a periodic box) a position outside [0, L).
+// particles, NaN or Inf, a mass <= 0, an internal energy or smoothing length < 0, a negative or
+// duplicate id, or (on a periodic box) a position outside [0, L).
 Particles read_initial_conditions(const std::filesystem::path& file, const Box& box);
 
 } // namespace remora
