@@ -10,6 +10,7 @@ endif()
 
 option(REMORA_WERROR "Treat compiler warnings as errors" OFF)
 option(REMORA_NATIVE "Tune for the building machine (-march=native)" OFF)
+option(REMORA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 raises a false -Wrestrict inside libstdc++'s std::string at -O2 and above
@@ -25,6 +26,15 @@ if(REMORA_WERROR)
 endif()
 if(REMORA_NATIVE)
   add_compile_options(-march=native)
+endif()
+# Every undefined-behaviour report is fatal, so a sanitized test run fails on the first one.
+if(REMORA_SANITIZE)
+  set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${sanitizers})
+  add_link_options(${sanitizers})
+  # The instrumentation makes GCC 12 see maybe-uninitialised members in libstdc++'s
+  # std::function inside std::regex, which it does not see otherwise; no project code.
+  add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)

@@ -6,6 +6,13 @@ CMAKE_FLAGS ?=
 ifdef CI
 CMAKE_FLAGS += -DREMORA_WERROR=ON
 endif
+# SANITIZE=1: AddressSanitizer and UndefinedBehaviorSanitizer in their own build directory;
+# `make test SANITIZE=1` runs the unit tests and a short drag scene there.
+ifdef SANITIZE
+BUILD_DIR := build-sanitize
+CMAKE_FLAGS += -DREMORA_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+BUILD_TARGETS := --target unit_tests solver
+endif
 
 DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libhdf5-dev libfftw3-dev libeigen3-dev \
 	nlohmann-json3-dev libsqlite3-dev libgtest-dev libbenchmark-dev libvalijson-dev \
@@ -29,10 +36,17 @@ configure: deps
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
 
 build: configure
-	cmake --build $(BUILD_DIR) -j $(JOBS)
+	cmake --build $(BUILD_DIR) -j $(JOBS) $(BUILD_TARGETS)
 
 test: build
+ifdef SANITIZE
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -L unit
+	rm -rf $(BUILD_DIR)/small_drag
+	REMORA_GLASS_CACHE=$(BUILD_DIR)/glass $(BUILD_DIR)/solver/solver run \
+		tests/fixtures/small_drag_scene.json --out $(BUILD_DIR)/small_drag --quiet
+else
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+endif
 
 bench: build
 	OMP_PROC_BIND=close $(BUILD_DIR)/bench/hydro_bench --benchmark_counters_tabular=true
