@@ -108,9 +108,10 @@ void apply_mach_number(json& scene, const Axis& axis, const json& value) {
     const double time_factor = base_speed / speed;
     for (const char* pointer : {"/integrator/t_end", "/measurement/transient",
                                 "/measurement/early_duration", "/measurement/local_window"})
-        if (scene.contains(json::json_pointer(pointer)))
-            set_field(scene, axis, pointer,
-                      existing_field(scene, axis, pointer).get<double>() * time_factor);
+        if (scene.contains(json::json_pointer(pointer))) {
+            json& time = existing_field(scene, axis, pointer);
+            time = time.get<double>() * time_factor;
+        }
     if (scene.contains(json::json_pointer("/output/snapshot_times")))
         for (auto& time : existing_field(scene, axis, "/output/snapshot_times"))
             time = time.get<double>() * time_factor;

@@ -8,6 +8,7 @@
 #include "remora_campaign/runner.hpp"
 #include "remora_campaign/slurm_backend.hpp"
 #include "remora_campaign/store.hpp"
+#include "remora_campaign/subprocess.hpp"
 
 #include <algorithm>
 #include <array>
@@ -37,16 +38,13 @@ fs::path solver_of(const CommonOptions& common) {
 // The cache key's second half: what `solver --version` says (git describe plus a hash of
 // the sources that built it).
 std::string solver_version(const fs::path& solver) {
-    const std::string command = "'" + solver.string() + "' --version";
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) throw std::runtime_error("cannot run " + command);
-    std::array<char, 256> buffer{};
-    std::string version;
-    while (fgets(buffer.data(), buffer.size(), pipe))
-        version += buffer.data();
-    if (pclose(pipe) != 0 || version.empty()) throw std::runtime_error(command + " failed");
+    const ProgramOutput output = run_program({solver.string(), "--version"});
+    std::string version = output.out;
     while (!version.empty() && (version.back() == '\n' || version.back() == ' '))
         version.pop_back();
+    if (output.exit_code != 0 || version.empty())
+        throw std::runtime_error(solver.string() + " --version failed" +
+                                 (output.err.empty() ? "" : ": " + output.err));
     return version;
 }
 

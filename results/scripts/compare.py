@@ -8,8 +8,6 @@ databases side by side, generated (`make report QUICK=1` runs it when the full d
 import argparse
 import math
 
-import numpy as np
-
 import study
 from report import g, pm, table
 
@@ -30,10 +28,8 @@ def mach_fits(database):
 
 
 def drag_ratio(database):
-    ratios = [pair.diffuse.drag["force"]["mean"] / pair.compact.drag["force"]["mean"]
-              for pair in study.profile_pairs(database)]
-    return (float(np.mean(ratios)), float(np.std(ratios, ddof=1)) if len(ratios) > 1
-            else math.nan, len(ratios))
+    ratios = [pair.drag_ratio for pair in study.profile_pairs(database)]
+    return (*study.mean_and_scatter(ratios), len(ratios))
 
 
 def job_hours(database):

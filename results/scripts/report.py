@@ -130,9 +130,8 @@ def study_tables(report):
                              float(row[factor_axis]) == c[factor_axis])
             row = [label, g(c[factor_axis])]
             for key, paper_key, _ in COLUMNS:
-                values = [r.drag[key] for r in cell.runs if r.drag[key] is not None]
-                mean = float(np.mean(values))
-                scatter = float(np.std(values, ddof=1)) if len(values) > 1 else math.nan
+                mean, scatter = study.mean_and_scatter(
+                    [r.drag[key] for r in cell.runs if r.drag[key] is not None])
                 reference = float(paper_row[paper_key])
                 difference = (mean - reference) / reference
                 row += [paper_row[paper_key], pm(mean, scatter)]
@@ -221,13 +220,12 @@ def disagreement_section(report, disagreements):
         factors = [r.coordinates["n_hot_factor"] for r in remora_runs]
         if len(set(factors)) < 2:
             continue
-        remora_slope = np.polyfit(np.log(factors),
-                                  np.log([r.drag["r_eff"] for r in remora_runs]), 1)[0]
+        remora_slope, _ = study.power_law_exponent(factors,
+                                                   [r.drag["r_eff"] for r in remora_runs])
         rows = [row for row in paper2 if row["mach"] == label]
-        paper_slope = np.polyfit(np.log([float(row["n_hot_factor"]) for row in rows]),
-                                 np.log([float(row["r_eff_mpc"]) for row in rows]), 1)[0]
-        h_slope = np.polyfit(np.log(factors), np.log([r.drag["h_ij"] for r in remora_runs]),
-                             1)[0]
+        paper_slope, _ = study.power_law_exponent([float(row["n_hot_factor"]) for row in rows],
+                                                  [float(row["r_eff_mpc"]) for row in rows])
+        h_slope, _ = study.power_law_exponent(factors, [r.drag["h_ij"] for r in remora_runs])
         slopes.append(f"Mach {label}: remora {remora_slope:+.2f}, study {paper_slope:+.2f}, "
                       f"remora's h_ij {h_slope:+.2f}")
         shallower &= remora_slope > max(paper_slope, h_slope)
@@ -269,7 +267,7 @@ def density_section(report):
         rows = [row for row in paper if row["mach"] == label]
         factors = np.array([float(row["rho_hot_factor"]) for row in rows])
         radii = np.array([float(row["r_eff_mpc"]) for row in rows])
-        implied[regime] = np.polyfit(np.log(factors), np.log(factors * radii ** 2), 1)[0]
+        implied[regime], _ = study.power_law_exponent(factors, factors * radii ** 2)
     report.add("The same fit through the study's Table 3 gives " + ", ".join(
         f"{implied[r]:.2f} at Mach {study.REGIMES[r]}" for r in exponents) + ". Within two "
         "standard errors of the study's: " + (", ".join(
@@ -399,7 +397,7 @@ def profile_section(report):
                "density; R_cs = √(area/π).\n")
     rows, drag_ratios, area_ratios = [], [], []
     for pair in pairs:
-        ratio = pair.diffuse.drag["force"]["mean"] / pair.compact.drag["force"]["mean"]
+        ratio = pair.drag_ratio
         drag_ratios.append(ratio)
         for label, index in (("start", 0), ("end", -1)):
             areas, _, _ = study.cross_sections(pair, index)
@@ -417,9 +415,9 @@ def profile_section(report):
     half_mass = [(p.compact.result["initial_conditions"]["clump"]["half_mass_radius"],
                   p.diffuse.result["initial_conditions"]["clump"]["half_mass_radius"])
                  for p in pairs]
-    report.add(f"Drag ratio diffuse/compact: {pm(np.mean(drag_ratios), np.std(drag_ratios, ddof=1) if len(drag_ratios) > 1 else math.nan)} "
+    report.add(f"Drag ratio diffuse/compact: {pm(*study.mean_and_scatter(drag_ratios))} "
                f"over {len(pairs)} seeds; cross-section ratio at the end "
-               f"{pm(np.mean(area_ratios), np.std(area_ratios, ddof=1) if len(area_ratios) > 1 else math.nan)}. "
+               f"{pm(*study.mean_and_scatter(area_ratios))}. "
                "Half-mass radii after relaxation, compact / diffuse (Mpc): "
                + ", ".join(f"{a:.3f} / {b:.3f}" for a, b in half_mass) + ".\n")
     verdict = ("lowers" if np.mean(drag_ratios) < 1 else "raises")

@@ -45,6 +45,24 @@ class Run:
         return self.directory / self.result["snapshots"][index]
 
 
+def mean_and_scatter(values):
+    """The mean and the sample standard deviation (NaN for fewer than two values)."""
+    scatter = float(np.std(values, ddof=1)) if len(values) > 1 else math.nan
+    return float(np.mean(values)), scatter
+
+
+def power_law_exponent(x, y):
+    """k in y ∝ x^k by least squares in log space, with its standard error (NaN for two
+    points)."""
+    log_x, log_y = np.log(np.asarray(x, dtype=float)), np.log(np.asarray(y, dtype=float))
+    slope, intercept = np.polyfit(log_x, log_y, 1)
+    residuals = log_y - (slope * log_x + intercept)
+    dof = len(log_x) - 2
+    error = (math.sqrt(np.sum(residuals ** 2) / dof / np.sum((log_x - log_x.mean()) ** 2))
+             if dof > 0 else math.nan)
+    return float(slope), error
+
+
 @dataclass
 class Cell:
     """The seeds of one grid point: a mean and the sample standard deviation between them."""
@@ -53,11 +71,11 @@ class Cell:
 
     @property
     def mean(self):
-        return float(np.mean(self.values))
+        return mean_and_scatter(self.values)[0]
 
     @property
     def scatter(self):
-        return float(np.std(self.values, ddof=1)) if len(self.values) > 1 else math.nan
+        return mean_and_scatter(self.values)[1]
 
 
 class Database:
@@ -205,13 +223,8 @@ def density_exponent(database):
         factors = np.array([r.coordinates["rho_hot_factor"] for r in runs], dtype=float)
         if len(set(factors)) < 2:
             continue
-        drag = np.log(factors * np.array([r.drag["r_eff"] for r in runs]) ** 2)
-        x = np.log(factors)
-        slope, intercept = np.polyfit(x, drag, 1)
-        residuals = drag - (slope * x + intercept)
-        dof = max(len(x) - 2, 1)
-        slope_error = math.sqrt(np.sum(residuals ** 2) / dof / np.sum((x - x.mean()) ** 2))
-        exponents[regime] = (float(slope), slope_error, len(runs))
+        drag = factors * np.array([r.drag["r_eff"] for r in runs]) ** 2
+        exponents[regime] = (*power_law_exponent(factors, drag), len(runs))
     return exponents
 
 
@@ -270,6 +283,11 @@ class ProfilePair:
     seed: int
     compact: Run
     diffuse: Run
+
+    @property
+    def drag_ratio(self):
+        """The diffuse clump's drag over the compact one's, both at constant velocity."""
+        return self.diffuse.drag["force"]["mean"] / self.compact.drag["force"]["mean"]
 
 
 def profile_pairs(database):

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <iterator>
 
 namespace remora::testing {
 
@@ -42,6 +43,14 @@ SolverOutcome run_solver(const std::vector<std::string>& arguments) {
     if (child > 0 && waitpid(child, &status, 0) == child && WIFEXITED(status))
         outcome.exit_code = WEXITSTATUS(status);
     return outcome;
+}
+
+std::vector<std::string> missing_phrases(const std::string& text,
+                                         const std::vector<std::string>& phrases) {
+    std::vector<std::string> missing;
+    std::copy_if(phrases.begin(), phrases.end(), std::back_inserter(missing),
+                 [&](const std::string& phrase) { return text.find(phrase) == std::string::npos; });
+    return missing;
 }
 
 std::vector<std::string> entry_names(const fs::path& directory) {

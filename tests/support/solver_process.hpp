@@ -15,6 +15,10 @@ struct SolverOutcome {
 // captured.
 SolverOutcome run_solver(const std::vector<std::string>& arguments);
 
+// The phrases that text does not contain, in their order: empty when every one is there.
+std::vector<std::string> missing_phrases(const std::string& text,
+                                         const std::vector<std::string>& phrases);
+
 // The names of the entries of a directory, sorted.
 std::vector<std::string> entry_names(const std::filesystem::path& directory);
 

@@ -298,9 +298,9 @@ TEST_P(MalformedInitialConditionsFile, ReaderNamesFileDatasetAndReason) {
         const std::string message = error.what();
         EXPECT_EQ(message.rfind(file.string() + ": ", 0), 0U)
             << "the message does not start with the file: " << message;
-        for (const std::string& expected : GetParam().expected)
-            EXPECT_NE(message.find(expected), std::string::npos)
-                << "missing '" << expected << "' in: " << message;
+        EXPECT_EQ(testing::missing_phrases(message, GetParam().expected),
+                  std::vector<std::string>{})
+            << "in: " << message;
     }
 }
 
@@ -313,10 +313,10 @@ TEST_P(MalformedInitialConditionsFile, SolverExitsTwoWithoutOutput) {
     EXPECT_NE(outcome.error_output.find(where), std::string::npos)
         << "missing '" << where << "' in:\n"
         << outcome.error_output;
-    for (const std::string& expected : GetParam().expected)
-        EXPECT_NE(outcome.error_output.find(expected), std::string::npos)
-            << "missing '" << expected << "' in:\n"
-            << outcome.error_output;
+    EXPECT_EQ(testing::missing_phrases(outcome.error_output, GetParam().expected),
+              std::vector<std::string>{})
+        << "in:\n"
+        << outcome.error_output;
     EXPECT_FALSE(fs::exists(out));
     EXPECT_EQ(testing::entry_names(scratch), (std::vector<std::string>{"ic.hdf5", "scene.json"}))
         << "left behind in " << scratch;

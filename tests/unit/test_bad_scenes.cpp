@@ -37,6 +37,7 @@ constexpr const char* tiny_scene = R"({
 })";
 
 using remora::testing::entry_names;
+using remora::testing::missing_phrases;
 using remora::testing::partial_siblings;
 using remora::testing::run_solver;
 using remora::testing::SolverOutcome;
@@ -115,10 +116,10 @@ TEST_P(RejectsBadScene, ExitsTwoNamingFileAndFieldWithoutOutput) {
     EXPECT_NE(outcome.error_output.find(scene.string()), std::string::npos)
         << "the message does not name the scene file:\n"
         << outcome.error_output;
-    for (const std::string& expected : GetParam().expected)
-        EXPECT_NE(outcome.error_output.find(expected), std::string::npos)
-            << "missing '" << expected << "' in:\n"
-            << outcome.error_output;
+    EXPECT_EQ(missing_phrases(outcome.error_output, GetParam().expected),
+              std::vector<std::string>{})
+        << "in:\n"
+        << outcome.error_output;
     EXPECT_FALSE(fs::exists(out));
     EXPECT_EQ(entry_names(scratch), std::vector<std::string>{}) << "left behind in " << scratch;
 }

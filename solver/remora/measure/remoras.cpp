@@ -88,13 +88,13 @@ long RemoraTracker::update(const Particles& particles, const Box& box, const Clu
     return remoras.front();
 }
 
+// Ties go to the lowest id, so that the choice does not depend on the hash order.
 std::uint64_t RemoraTracker::longest_trapped_id() const {
-    std::uint64_t best = 0;
-    for (const auto& [id, path] : paths_)
-        if (!paths_.contains(best) || longest_trap_[id] > longest_trap_[best] ||
-            (longest_trap_[id] == longest_trap_[best] && id < best))
-            best = id;
-    return best;
+    const auto shorter = [&](const auto& a, const auto& b) {
+        const double trap_a = longest_trap_[a.first], trap_b = longest_trap_[b.first];
+        return trap_a < trap_b || (trap_a == trap_b && a.first > b.first);
+    };
+    return std::max_element(paths_.begin(), paths_.end(), shorter)->first;
 }
 
 nlohmann::json RemoraTracker::summary() const {

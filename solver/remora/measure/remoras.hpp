@@ -62,7 +62,7 @@ private:
         double weighted_count = 0.0;      // integral of the count over time after the transient
         long max = 0, final = 0;
     };
-    std::uint64_t longest_trapped_id() const;
+    std::uint64_t longest_trapped_id() const; // paths_ must not be empty
 
     std::vector<RuleCount> counts_;
     std::vector<double> longest_trap_; // by particle id, main rule
