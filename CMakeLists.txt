@@ -8,8 +8,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# bench/vectorisation_report.sh recompiles the hot files from these commands.
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(REMORA_WERROR "Treat compiler warnings as errors" OFF)
-option(REMORA_NATIVE "Tune for the building machine (-march=native)" OFF)
+# On by default: runs are built where they run, and the pair loops gain about 20% from the
+# machine's full vector width (results/bench.md). Turn off for a cluster of mixed CPUs.
+option(REMORA_NATIVE "Tune for the building machine (-march=native)" ON)
 option(REMORA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -25,7 +29,10 @@ if(REMORA_WERROR)
   add_compile_options(-Werror)
 endif()
 if(REMORA_NATIVE)
-  add_compile_options(-march=native)
+  # No fused multiply-add contraction: fma(a, b, c) rounds once where a * b + c rounds twice,
+  # so the two sides of a pair would differ in their last bits and F_ij = -F_ji, which keeps
+  # momentum conserved to round-off, would no longer hold bit for bit (test_pair_symmetry).
+  add_compile_options(-march=native -ffp-contract=off)
 endif()
 # Every undefined-behaviour report is fatal, so a sanitized test run fails on the first one.
 if(REMORA_SANITIZE)

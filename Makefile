@@ -18,7 +18,8 @@ DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libhdf5-dev libfftw3-dev lib
 	nlohmann-json3-dev libsqlite3-dev libgtest-dev libbenchmark-dev libvalijson-dev \
 	libcli11-dev python3-h5py python3-numpy python3-matplotlib
 
-.PHONY: all deps configure build test bench reproduce campaigns figures report clean
+.PHONY: all deps configure build test bench vectorisation speed reproduce campaigns figures \
+	report clean
 
 all: build
 
@@ -50,6 +51,10 @@ endif
 
 bench: build
 	OMP_PROC_BIND=close $(BUILD_DIR)/bench/hydro_bench --benchmark_counters_tabular=true
+
+# GCC's report of which loops of the step's hot files vectorised.
+vectorisation: build
+	bench/vectorisation_report.sh $(BUILD_DIR) results/vectorisation.md
 
 # The main job: the Sod check, every campaign of the study (campaign/specs/), the tables, the
 # figures and the report, all from scratch into results/ (the database and runs stay out of
@@ -92,6 +97,19 @@ ifdef QUICK
 	if [ -f results/remora.sqlite ]; then $(PYTHON) results/scripts/compare.py \
 		--full results/remora.sqlite --quick $(DATABASE) --out $(RESULTS)/COMPARISON.md; fi
 endif
+
+# Speed against error (issue 7): Tables 2 and 3 at one seed (their campaign wall time is the
+# throughput figure), the Mach 1 cell and the Sod tube over the scheme's cost settings, into
+# results/speed/; results/speed_vs_error.md and its figure are generated from that database.
+SPEED_DATABASE := results/speed/remora.sqlite
+speed: build
+	mkdir -p results/speed
+	$(CAMPAIGN) --db $(SPEED_DATABASE) run table2.json --only 'seed=[1]' --quiet
+	$(CAMPAIGN) --db $(SPEED_DATABASE) run table3.json --only 'seed=[1]' --quiet
+	$(CAMPAIGN) --db $(SPEED_DATABASE) run speed_drag.json --quiet
+	$(CAMPAIGN) --db $(SPEED_DATABASE) run speed_sod.json --quiet
+	$(PYTHON) results/scripts/speed_vs_error.py --db $(SPEED_DATABASE) \
+		--out results/speed_vs_error.md --figures results/figures
 
 clean:
 	rm -rf $(BUILD_DIR)

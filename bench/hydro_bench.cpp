@@ -1,6 +1,9 @@
 // make bench: the cost of one whole hydro step (smoothing lengths, neighbour list, density,
-// equation of state and forces, plus the leapfrog) on a uniform periodic box of random
-// particles, in ns per particle-update and pair interactions per second.
+// equation of state and forces, plus the leapfrog) on a uniform periodic box, in ns per
+// particle-update and pair interactions per second. The box is a lattice (rho = P = 1) stirred
+// by random velocities of rms Mach 0.1, advanced by its own Courant step: particles move, and
+// Verlet lists are rebuilt as often as the motion needs. A skin of 0 makes every step a cell
+// search, for comparison.
 #include "remora/ic/regions.hpp"
 #include "remora/simulation.hpp"
 
@@ -8,17 +11,19 @@
 #include <omp.h>
 
 #include <cmath>
+#include <random>
 
 namespace {
 
-remora::Scene uniform_box_scene(long particle_count, double neighbours) {
+remora::Scene uniform_box_scene(long particle_count, double neighbours, double skin) {
     remora::Scene scene;
+    scene.sph.neighbour_skin = skin;
     scene.name = "uniform_box";
     scene.box.size = {1.0, 1.0, 1.0};
     scene.sph.neighbours = neighbours;
     remora::Region region;
     region.shape = remora::BoxShape{{0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}};
-    region.arrangement = remora::Arrangement::random;
+    region.arrangement = remora::Arrangement::lattice;
     region.density = 1.0;
     region.pressure = 1.0;
     scene.initial_conditions =
@@ -30,25 +35,40 @@ void hydro_step(benchmark::State& state) {
     const long particle_count = state.range(0);
     const double neighbours = static_cast<double>(state.range(1));
     omp_set_num_threads(static_cast<int>(state.range(2)));
-    const remora::Scene scene = uniform_box_scene(particle_count, neighbours);
+    const double skin = 0.01 * static_cast<double>(state.range(3));
+    const remora::Scene scene = uniform_box_scene(particle_count, neighbours, skin);
     const auto& spec = std::get<remora::RegionsInitialConditions>(scene.initial_conditions);
-    remora::Simulation simulation(scene, remora::generate_regions(spec, scene.box, 5.0 / 3.0, 7));
-    const double dt = 1e-4 * simulation.next_timestep().dt; // keeps the state nearly fixed
+    remora::Particles particles = remora::generate_regions(spec, scene.box, 5.0 / 3.0, 7);
+    std::mt19937_64 random(11);
+    const double sound_speed = std::sqrt(5.0 / 3.0);
+    std::normal_distribution<double> velocity(0.0, 0.1 * sound_speed / std::sqrt(3.0));
+    for (const auto field :
+         {remora::Field::velocity_x, remora::Field::velocity_y, remora::Field::velocity_z})
+        for (double& component : particles[field])
+            component = velocity(random);
+    remora::Simulation simulation(scene, std::move(particles));
     const auto pairs_before = simulation.pair_interactions();
+    const long builds_before = simulation.neighbour_list_builds();
     for (auto _ : state)
-        simulation.step(dt);
+        simulation.step(simulation.next_timestep().dt);
     const double updates = static_cast<double>(state.iterations()) * particle_count;
     const double pairs = static_cast<double>(simulation.pair_interactions() - pairs_before);
     state.counters["ns_per_update"] = benchmark::Counter(
         updates * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
     state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsRate);
     state.counters["neighbours_per_particle"] = pairs / updates;
+    state.counters["builds_per_step"] =
+        static_cast<double>(simulation.neighbour_list_builds() - builds_before) /
+        static_cast<double>(state.iterations());
 }
 
-// N, N_SPH, threads. UseRealTime: with OpenMP the CPU time of the main thread misleads.
+// N (24^3 and 40^3, whole lattices), N_SPH, threads, skin in percent. The same 30 steps from
+// the same start for every thread count, so that they do the same work. UseRealTime: with
+// OpenMP the CPU time of the main thread misleads.
 BENCHMARK(hydro_step)
-    ->ArgsProduct({{13000, 64000}, {48, 58}, {1, 2}})
-    ->ArgNames({"N", "N_SPH", "threads"})
+    ->ArgsProduct({{13824, 64000}, {48, 58}, {1, 2}, {0, 20}})
+    ->ArgNames({"N", "N_SPH", "threads", "skin_percent"})
+    ->Iterations(30)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

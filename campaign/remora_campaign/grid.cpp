@@ -140,6 +140,40 @@ void apply_seed(json& scene, const Axis& axis, const json& value) {
         set_field(scene, axis, pointer, value);
 }
 
+bool is_preset_point(const json& value);
+
+// Named groups of scheme settings, as JSON pointers into the scene. "paper" is the study's
+// (the scenes' own values); "reference" the highest fidelity that speed_vs_error measures
+// against; "fast" the cheapest whose drag stays within the seed-to-seed scatter of the
+// reference (results/speed_vs_error.md, which shows how they were chosen).
+const std::map<std::string, json, std::less<>>& named_settings() {
+    static const std::map<std::string, json, std::less<>> table = {
+        {"paper", json::object()},
+        {"reference",
+         {{"/integrator/courant", 0.15},
+          {"/sph/h_tolerance", 1e-8},
+          {"/gravity/type", "periodic"}}},
+        {"fast", {{"/integrator/courant", 0.45}, {"/sph/h_tolerance", 1e-4}}}};
+    return table;
+}
+
+// A named group of settings, or an object of JSON pointers -> values for one-at-a-time
+// variations of them.
+void apply_settings(json& scene, const Axis& axis, const json& value) {
+    const json* pointers = &value;
+    if (value.is_string()) {
+        const auto named = named_settings().find(value.get<std::string>());
+        if (named == named_settings().end())
+            fail(axis, "unknown settings " + value.dump() + " (paper, reference or fast)");
+        pointers = &named->second;
+    } else if (!is_preset_point(value)) {
+        fail(axis,
+             "settings " + value.dump() + " are neither a name nor an object of JSON pointers");
+    }
+    for (const auto& [pointer, member] : pointers->items())
+        set_field(scene, axis, pointer, member);
+}
+
 using Preset = std::function<void(json&, const Axis&, const json&)>;
 
 const std::map<std::string, Preset, std::less<>>& presets() {
@@ -149,7 +183,8 @@ const std::map<std::string, Preset, std::less<>>& presets() {
         {"mach_number", apply_mach_number},
         {"n_hot_factor", apply_n_hot_factor},
         {"rho_hot_factor", apply_rho_hot_factor},
-        {"seed", apply_seed}};
+        {"seed", apply_seed},
+        {"settings", apply_settings}};
     return table;
 }
 

@@ -9,11 +9,8 @@ namespace remora {
 
 namespace {
 
-template <class Form>
-void sum_density(Particles& particles, const Box& box, const NeighbourList& neighbours) {
-    const double* x = particles.data(Field::position_x);
-    const double* y = particles.data(Field::position_y);
-    const double* z = particles.data(Field::position_z);
+// rho_i = sum_j m_j W̄(r_ij), self included, over the list's recorded distances.
+template <class Form> void sum_density(Particles& particles, const NeighbourList& neighbours) {
     const double* mass = particles.data(Field::mass);
     const double* h = particles.data(Field::smoothing_length);
     double* density = particles.data(Field::density);
@@ -23,32 +20,50 @@ void sum_density(Particles& particles, const Box& box, const NeighbourList& neig
     for (std::size_t i = 0; i < count; ++i) {
         double sum = mass[i] * Form::kernel(0.0, h[i], h[i]);
         double within_support = 0.0;
-        const double gather_support_squared = 4.0 * h[i] * h[i];
         for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k) {
-            const std::uint32_t j = neighbours.indices[k];
-            const double dx = box.separation(x[i], x[j], 0);
-            const double dy = box.separation(y[i], y[j], 1);
-            const double dz = box.separation(z[i], z[j], 2);
-            const double r_squared = dx * dx + dy * dy + dz * dz;
-            sum += mass[j] * Form::kernel(std::sqrt(r_squared), h[i], h[j]);
-            within_support += r_squared < gather_support_squared ? 1.0 : 0.0;
+            const double r = neighbours.distances[k];
+            sum += mass[neighbours.indices[k]] * Form::kernel(r, h[i], h[neighbours.indices[k]]);
+            within_support += r < 2.0 * h[i] ? 1.0 : 0.0;
         }
         density[i] = sum;
         neighbour_count[i] = within_support;
     }
 }
 
+// The gather form, rho_i = sum_j m_j W(r_ij, h_i), the default: one h per particle, so the
+// kernel's normalisation leaves the loop and the rest vectorises.
+template <> void sum_density<GatherKernel>(Particles& particles, const NeighbourList& neighbours) {
+    const double* __restrict mass = particles.data(Field::mass);
+    const double* __restrict h = particles.data(Field::smoothing_length);
+    double* __restrict density = particles.data(Field::density);
+    double* __restrict neighbour_count = particles.data(Field::neighbour_count);
+    const double* __restrict distance = neighbours.distances.data();
+    const std::uint32_t* __restrict index = neighbours.indices.data();
+    const std::size_t count = particles.size();
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::size_t i = 0; i < count; ++i) {
+        const double inverse_h = 1.0 / h[i];
+        double sum = mass[i] * kernel::shape(0.0), within_support = 0.0;
+#pragma omp simd reduction(+ : sum, within_support)
+        for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k) {
+            const double q = distance[k] * inverse_h;
+            sum += mass[index[k]] * kernel::shape_blended(q);
+            within_support += q < 2.0 ? 1.0 : 0.0;
+        }
+        density[i] = kernel::normalisation * inverse_h * inverse_h * inverse_h * sum;
+        neighbour_count[i] = within_support;
+    }
+}
+
 } // namespace
 
-void compute_density(Particles& particles, const Box& box, const NeighbourList& neighbours,
-                     const SphConfig& sph) {
+void compute_density(Particles& particles, const NeighbourList& neighbours, const SphConfig& sph) {
     if (sph.density_form == DensityForm::gather) {
-        sum_density<GatherKernel>(particles, box, neighbours);
+        sum_density<GatherKernel>(particles, neighbours);
         return;
     }
-    with_symmetrisation(sph.symmetrisation, [&](auto policy) {
-        sum_density<decltype(policy)>(particles, box, neighbours);
-    });
+    with_symmetrisation(sph.symmetrisation,
+                        [&](auto policy) { sum_density<decltype(policy)>(particles, neighbours); });
 }
 
 void compute_balsara_factor(Particles& particles, const Box& box, const NeighbourList& neighbours) {

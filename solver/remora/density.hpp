@@ -16,8 +16,7 @@ struct GatherKernel {
     static double kernel(double r, double h_i, double) { return kernel::value(r, h_i); }
 };
 
-void compute_density(Particles& particles, const Box& box, const NeighbourList& neighbours,
-                     const SphConfig& sph);
+void compute_density(Particles& particles, const NeighbourList& neighbours, const SphConfig& sph);
 
 // Fills velocity_divergence, velocity_curl and balsara_factor (Balsara 1995):
 //   f_i = |div v| / (|div v| + |curl v| + 1e-4 c_i / h_i).

@@ -52,25 +52,31 @@ NumericalError::NumericalError(std::uint64_t particle_id_, long step_, const std
 
 void check_particles(const Particles& particles, long step) {
     const auto& ids = particles.ids();
-    std::vector<Field> fields = particles.enabled_fields();
-    std::stable_partition(fields.begin(), fields.end(),
-                          [](Field field) { return !sums_over_pairs(field); });
-    for (const Field field : fields) {
+    auto check = [&](Field field) {
         const auto& values = particles[field];
-        const std::string name(field_name(field));
         for (std::size_t i = 0; i < values.size(); ++i) {
             const double value = values[i];
+            const std::string_view name = field_name(field);
             if (!std::isfinite(value))
-                throw NumericalError(ids[i], step, name, "is " + value_text(value));
+                throw NumericalError(ids[i], step, std::string(name), "is " + value_text(value));
             const bool must_be_positive =
                 field == Field::density || field == Field::smoothing_length;
             if (must_be_positive && value <= 0.0)
-                throw NumericalError(ids[i], step, name,
+                throw NumericalError(ids[i], step, std::string(name),
                                      "is not positive (" + value_text(value) + ")");
             if (field == Field::internal_energy && value < 0.0)
-                throw NumericalError(ids[i], step, name, "is negative (" + value_text(value) + ")");
+                throw NumericalError(ids[i], step, std::string(name),
+                                     "is negative (" + value_text(value) + ")");
         }
-    }
+    };
+    // A particle's own fields first, then the sums over its neighbours, so that a fault is
+    // named where it arose rather than in a neighbour it spread to. No allocation: this runs
+    // twice a step.
+    for (const bool pair_sums : {false, true})
+        for (std::size_t f = 0; f < field_count; ++f) {
+            const auto field = static_cast<Field>(f);
+            if (particles.has(field) && sums_over_pairs(field) == pair_sums) check(field);
+        }
 }
 
 } // namespace remora

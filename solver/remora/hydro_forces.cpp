@@ -58,7 +58,8 @@ std::uint64_t accumulate(const HydroArrays& a, std::size_t count, const Box& box
                                     box.separation(a.z[i], a.z[j], 2),
                                     a.vx[i] - a.vx[j],
                                     a.vy[i] - a.vy[j],
-                                    a.vz[i] - a.vz[j]};
+                                    a.vz[i] - a.vz[j],
+                                    neighbours.distances[k]};
             const PairResult result =
                 interact_one_sided<Symmetrisation>(pair, self, side_of(a, j), viscosity);
             ax += result.ax;

@@ -16,10 +16,11 @@ struct HydroSide {
     double viscosity_factor; // Balsara factor, or 1
 };
 
-// x_i - x_j and v_i - v_j, minimum-image.
+// x_i - x_j and v_i - v_j, minimum-image, and r = |x_i - x_j| (the neighbour list has it).
 struct PairGeometry {
     double dx, dy, dz;
     double dvx, dvy, dvz;
+    double r;
 };
 
 struct ViscosityParameters {
@@ -48,8 +49,8 @@ struct PairTerms {
 template <class Symmetrisation>
 inline PairTerms pair_terms(const PairGeometry& pair, const HydroSide& i, const HydroSide& j,
                             const ViscosityParameters& viscosity) {
-    const double r_squared = pair.dx * pair.dx + pair.dy * pair.dy + pair.dz * pair.dz;
-    const double r = std::sqrt(r_squared);
+    const double r = pair.r;
+    const double r_squared = r * r;
     PairTerms terms{};
     terms.gradient_over_r =
         r > 0.0 ? Symmetrisation::kernel_derivative(r, i.smoothing_length, j.smoothing_length) / r

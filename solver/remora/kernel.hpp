@@ -30,6 +30,20 @@ constexpr double shape_derivative(double q) {
     return 0.0;
 }
 
+// w(q) and dw/dq again, as blends of the two pieces with no branch, for the loops that must
+// vectorise (the smoothing-length Newton steps). test_kernel checks they match the above.
+inline double shape_blended(double q) {
+    const double inner = q < 1.0;
+    const double t = q < 2.0 ? 2.0 - q : 0.0;
+    return inner * (1.0 - 1.5 * q * q + 0.75 * q * q * q) + (1.0 - inner) * 0.25 * t * t * t;
+}
+
+inline double shape_derivative_blended(double q) {
+    const double inner = q < 1.0;
+    const double t = q < 2.0 ? 2.0 - q : 0.0;
+    return inner * (-3.0 * q + 2.25 * q * q) - (1.0 - inner) * 0.75 * t * t;
+}
+
 constexpr double value(double r, double h) {
     const double inverse_h = 1.0 / h;
     return normalisation * inverse_h * inverse_h * inverse_h * shape(r * inverse_h);

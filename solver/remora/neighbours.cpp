@@ -52,18 +52,18 @@ void CellGrid::build(const Particles& particles, const Box& box, double cell_siz
         return (static_cast<std::size_t>(index[0]) * cells_[1] + index[1]) * cells_[2] + index[2];
     };
     const std::size_t total_cells = static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2];
-    std::vector<std::uint32_t> cell_of(count);
+    cell_of_.resize(count);
     cell_start_.assign(total_cells + 1, 0);
     for (std::size_t i = 0; i < count; ++i) {
-        cell_of[i] = static_cast<std::uint32_t>(cell_of_particle(i));
-        ++cell_start_[cell_of[i] + 1];
+        cell_of_[i] = static_cast<std::uint32_t>(cell_of_particle(i));
+        ++cell_start_[cell_of_[i] + 1];
     }
     for (std::size_t c = 0; c < total_cells; ++c)
         cell_start_[c + 1] += cell_start_[c];
     sorted_.resize(count);
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < count; ++i)
-        sorted_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+        sorted_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, std::size_t cell,
@@ -132,16 +132,24 @@ void CandidateBlock::distances_from(const Box& box, double xi, double yi, double
 }
 
 void build_neighbour_list(const Particles& particles, const Box& box, const CellGrid& grid,
-                          NeighbourList& list) {
+                          NeighbourList& list, double reach) {
     const double* __restrict h = particles.data(Field::smoothing_length);
     const auto& order = grid.order();
     const std::size_t count = particles.size();
     const auto threads = static_cast<std::size_t>(omp_get_max_threads());
     list.thread_indices.resize(threads);
     list.thread_scatter_only.resize(threads);
+    // Room in every thread's buffer for all of the last build's pairs: cells go to threads
+    // dynamically, so any thread may take any share, and a share that outgrew its buffer
+    // would allocate inside the step loop. Grown by half as much again, so that it is rare.
+    const std::size_t room = list.indices.size();
     for (std::size_t t = 0; t < threads; ++t) {
-        list.thread_indices[t].clear();
-        list.thread_scatter_only[t].clear();
+        list.thread_indices[t].items.clear();
+        list.thread_scatter_only[t].items.clear();
+        if (list.thread_indices[t].items.capacity() < room)
+            list.thread_indices[t].items.reserve(room + room / 2);
+        if (list.thread_scatter_only[t].items.capacity() < room)
+            list.thread_scatter_only[t].items.reserve(room + room / 2);
     }
     list.gather_thread.resize(count);
     list.gather_start.resize(count);
@@ -153,22 +161,22 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
         double largest = 0.0;
         for (std::uint32_t k = grid.cell_begin(cell); k < grid.cell_end(cell); ++k)
             largest = std::max(largest, h[order[k]]);
-        return 2.0 * largest;
+        return 2.0 * reach * largest;
     };
     for_each_particle_with_candidates(
         particles, box, grid, radius_of_cell, [&](std::uint32_t i, const CandidateBlock& block) {
             const auto thread = static_cast<std::size_t>(omp_get_thread_num());
-            auto& indices = list.thread_indices[thread];
-            auto& scatter_only = list.thread_scatter_only[thread];
+            auto& indices = list.thread_indices[thread].items;
+            auto& scatter_only = list.thread_scatter_only[thread].items;
             list.gather_thread[i] = static_cast<std::uint32_t>(thread);
             list.gather_start[i] = indices.size();
-            const double support_squared = 4.0 * h[i] * h[i];
+            const double support_squared = 4.0 * reach * reach * h[i] * h[i];
             for (std::size_t k = 0; k < block.index.size(); ++k) {
                 const std::uint32_t j = block.index[k];
                 const double r_squared = block.distance_squared[k];
                 if (r_squared >= support_squared || j == i) continue;
                 indices.push_back(j);
-                scatter_only.push_back(r_squared >= 4.0 * h[j] * h[j]);
+                scatter_only.push_back(r_squared >= 4.0 * reach * reach * h[j] * h[j]);
             }
             list.gather_offsets[i + 1] = indices.size() - list.gather_start[i];
         });
@@ -179,8 +187,8 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     // own larger h, appended in index order (a serial pass, for reproducibility).
     list.offsets.assign(count + 1, 0);
     for (std::size_t i = 0; i < count; ++i) {
-        const auto& scatter_only = list.thread_scatter_only[list.gather_thread[i]];
-        const auto& indices = list.thread_indices[list.gather_thread[i]];
+        const auto& scatter_only = list.thread_scatter_only[list.gather_thread[i]].items;
+        const auto& indices = list.thread_indices[list.gather_thread[i]].items;
         const std::uint64_t gathered = list.gather_offsets[i + 1] - list.gather_offsets[i];
         list.offsets[i + 1] += gathered;
         for (std::uint64_t k = list.gather_start[i]; k < list.gather_start[i] + gathered; ++k)
@@ -192,20 +200,37 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     list.cursor.resize(count);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < count; ++i) {
-        const auto& indices = list.thread_indices[list.gather_thread[i]];
+        const auto& indices = list.thread_indices[list.gather_thread[i]].items;
         const std::uint64_t gathered = list.gather_offsets[i + 1] - list.gather_offsets[i];
         std::copy_n(indices.begin() + static_cast<std::ptrdiff_t>(list.gather_start[i]), gathered,
                     list.indices.begin() + static_cast<std::ptrdiff_t>(list.offsets[i]));
         list.cursor[i] = list.offsets[i] + gathered;
     }
     for (std::size_t i = 0; i < count; ++i) {
-        const auto& scatter_only = list.thread_scatter_only[list.gather_thread[i]];
-        const auto& indices = list.thread_indices[list.gather_thread[i]];
+        const auto& scatter_only = list.thread_scatter_only[list.gather_thread[i]].items;
+        const auto& indices = list.thread_indices[list.gather_thread[i]].items;
         const std::uint64_t gathered = list.gather_offsets[i + 1] - list.gather_offsets[i];
         for (std::uint64_t k = list.gather_start[i]; k < list.gather_start[i] + gathered; ++k)
             if (scatter_only[k])
                 list.indices[list.cursor[indices[k]]++] = static_cast<std::uint32_t>(i);
     }
+    measure_distances(particles, box, list);
+}
+
+void measure_distances(const Particles& particles, const Box& box, NeighbourList& list) {
+    const double* x = particles.data(Field::position_x);
+    const double* y = particles.data(Field::position_y);
+    const double* z = particles.data(Field::position_z);
+    list.distances.resize(list.indices.size());
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::size_t i = 0; i < list.size(); ++i)
+        for (std::uint64_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
+            const std::uint32_t j = list.indices[k];
+            const double dx = box.separation(x[i], x[j], 0);
+            const double dy = box.separation(y[i], y[j], 1);
+            const double dz = box.separation(z[i], z[j], 2);
+            list.distances[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
+        }
 }
 
 void remove_cross_phase_pairs(const Particles& particles, NeighbourList& list) {
@@ -215,10 +240,14 @@ void remove_cross_phase_pairs(const Particles& particles, NeighbourList& list) {
         const std::uint64_t begin = list.offsets[i], end = list.offsets[i + 1];
         list.offsets[i] = kept;
         for (std::uint64_t k = begin; k < end; ++k)
-            if (phase[list.indices[k]] == phase[i]) list.indices[kept++] = list.indices[k];
+            if (phase[list.indices[k]] == phase[i]) {
+                list.indices[kept] = list.indices[k];
+                list.distances[kept++] = list.distances[k];
+            }
     }
     list.offsets[list.size()] = kept;
     list.indices.resize(kept);
+    list.distances.resize(kept);
 }
 
 } // namespace remora

@@ -12,6 +12,12 @@
 
 namespace remora {
 
+// Cell side in units of the mean search radius over 2. Each cell's candidates are gathered
+// once for all its particles: larger cells share that cost more widely, smaller ones scan
+// fewer candidates. 1.5 was the fastest of 1, 1.5, 2 and 3 on a 64 000-particle random box
+// (2026-12-12).
+inline constexpr double cell_size_per_h = 1.5;
+
 class CellGrid {
 public:
     // Bins the particles into cells of side about cell_size (never so many that a tiny size
@@ -58,6 +64,8 @@ private:
     double max_radius_ = 0.0;
     std::vector<std::uint32_t> cell_start_; // CSR offsets into sorted_, one per cell plus one
     std::vector<std::uint32_t> sorted_;     // particle indices ordered by cell
+    std::vector<std::uint32_t> cell_of_;    // work space of build(), kept between builds
+    std::vector<std::uint32_t> fill_;
 };
 
 // The candidates of one cell, copied into contiguous arrays so that the distance loop over
@@ -80,18 +88,23 @@ void for_each_particle_with_candidates(const Particles& particles, const Box& bo
                                        const CellGrid& grid, RadiusOfCell&& radius_of_cell,
                                        Visit&& visit);
 
-// Pairs within 2 max(h_i, h_j): the union of gather and scatter neighbourhoods, which
-// contains the support of every symmetrisation. Self-pairs are excluded. Each particle's
-// gather neighbours come first in cell order, then its scatter-only neighbours in index
-// order, so runs are reproducible bit for bit whatever the thread count.
+// One thread's growing buffer, on a cache line of its own: neighbouring threads appending to
+// adjacent vectors would otherwise write the same line at every push_back.
+template <class T> struct alignas(64) ThreadBuffer { std::vector<T> items; };
+
+// Pairs within 2 reach max(h_i, h_j) (reach = 1: the interacting pairs): the union of gather and
+// scatter neighbourhoods, which contains the support of every symmetrisation. Self-pairs are
+// excluded. Each particle's gather neighbours come first in cell order, then its scatter-only
+// neighbours in index order, so runs are reproducible bit for bit whatever the thread count.
 struct NeighbourList {
     std::vector<std::uint64_t> offsets; // size() + 1 entries
     std::vector<std::uint32_t> indices;
+    std::vector<double> distances; // |r_ij| of each pair, minimum image
 
     // Work space of the build, kept so that rebuilding allocates nothing once sized: each
     // thread's gather pairs, flagged when i lies outside 2 h_j, and where each particle's are.
-    std::vector<std::vector<std::uint32_t>> thread_indices;
-    std::vector<std::vector<char>> thread_scatter_only;
+    std::vector<ThreadBuffer<std::uint32_t>> thread_indices;
+    std::vector<ThreadBuffer<char>> thread_scatter_only;
     std::vector<std::uint32_t> gather_thread;
     std::vector<std::uint64_t> gather_start;
     std::vector<std::uint64_t> gather_offsets;
@@ -104,7 +117,10 @@ struct NeighbourList {
 // Builds the list from the current positions and smoothing lengths; the grid must have been
 // built from the same particles.
 void build_neighbour_list(const Particles& particles, const Box& box, const CellGrid& grid,
-                          NeighbourList& list);
+                          NeighbourList& list, double reach = 1.0);
+
+// Fills list.distances from the current positions.
+void measure_distances(const Particles& particles, const Box& box, NeighbourList& list);
 
 // Drops the pairs whose two particles differ in phase (the collisionless-clump control), in
 // place and keeping the order.
@@ -214,7 +230,9 @@ void for_each_particle_with_candidates(const Particles& particles, const Box& bo
     const std::size_t cells = grid.cell_count();
 #pragma omp parallel
     {
-        CandidateBlock block; // one per thread, reused for every cell
+        // One per thread, kept between searches, so that a search allocates nothing once its
+        // buffers have grown to the largest cell's candidates.
+        thread_local CandidateBlock block;
 #pragma omp for schedule(dynamic, 16)
         for (std::size_t cell = 0; cell < cells; ++cell) {
             if (grid.cell_begin(cell) == grid.cell_end(cell)) continue;

@@ -49,20 +49,10 @@ std::size_t Particles::append(std::uint64_t id) {
     return slot;
 }
 
-void Particles::reorder(const std::vector<std::uint32_t>& order, std::vector<double>& scratch) {
-    const std::size_t count = size();
-    scratch.resize(count);
-    for (std::size_t f = 0; f < field_count; ++f) {
-        if (!enabled_[f]) continue;
-        std::vector<double>& values = fields_[f];
-        for (std::size_t k = 0; k < count; ++k)
-            scratch[k] = values[order[k]];
-        values.swap(scratch);
-    }
-    std::vector<std::uint64_t> ids(count);
-    for (std::size_t k = 0; k < count; ++k)
-        ids[k] = ids_[order[k]];
-    ids_.swap(ids);
+void Particles::reorder(const std::vector<std::uint32_t>& order, ReorderScratch& scratch) {
+    for (std::size_t f = 0; f < field_count; ++f)
+        if (enabled_[f]) reorder_values(order, fields_[f], scratch.values);
+    reorder_values(order, ids_, scratch.ids);
 }
 
 std::vector<Field> Particles::enabled_fields() const {

@@ -71,6 +71,21 @@ constexpr std::string_view field_name(Field field) {
 // The fields every hydro scene needs.
 std::vector<Field> hydro_fields();
 
+struct ReorderScratch {
+    std::vector<double> values;
+    std::vector<std::uint64_t> ids;
+};
+
+// values[k] becomes values[order[k]], through scratch.
+template <class Value>
+void reorder_values(const std::vector<std::uint32_t>& order, std::vector<Value>& values,
+                    std::vector<Value>& scratch) {
+    scratch.resize(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+        scratch[k] = values[order[k]];
+    values.swap(scratch);
+}
+
 class Particles {
 public:
     explicit Particles(std::size_t count = 0);
@@ -99,8 +114,9 @@ public:
 
     std::vector<Field> enabled_fields() const;
 
-    // Puts particle order[k] at slot k in every enabled field and the ids; scratch is reused.
-    void reorder(const std::vector<std::uint32_t>& order, std::vector<double>& scratch);
+    // Puts particle order[k] at slot k in every enabled field and the ids; scratch is reused,
+    // so that a reorder in the step loop allocates nothing once sized.
+    void reorder(const std::vector<std::uint32_t>& order, ReorderScratch& scratch);
 
 private:
     static constexpr std::size_t index(Field field) { return static_cast<std::size_t>(field); }

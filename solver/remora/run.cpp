@@ -7,6 +7,7 @@
 #include "remora/io/series.hpp"
 #include "remora/io/snapshot.hpp"
 #include "remora/measure/drag_measurements.hpp"
+#include "remora/measure/shock_tube_errors.hpp"
 #include "remora/progress.hpp"
 #include "remora/simulation.hpp"
 #include "remora/spec/schema.hpp"
@@ -198,12 +199,21 @@ nlohmann::json run_scene(const Scene& user_scene, const RunOptions& options) {
         {"wall_time_s", wall_time},
         {"particle_updates", updates},
         {"pair_interactions", simulation.pair_interactions()},
+        {"neighbour_list_builds", simulation.neighbour_list_builds()},
         {"threads", omp_get_max_threads()},
         {"ns_per_particle_update", updates ? 1e9 * wall_time / static_cast<double>(updates) : 0.0},
         {"snapshots", snapshot_files},
         {"conservation", conservation_record(initial, conserved_totals(simulation.particles()))}};
     if (!initial_conditions_report.is_null())
         result["initial_conditions"] = initial_conditions_report;
+    if (scene.shock_tube) {
+        const measure::ShockTubeErrors errors = measure::shock_tube_errors(
+            simulation.particles(), *scene.shock_tube, scene.eos.gamma, simulation.time());
+        result["shock_tube"] = {{"l1_density", errors.density},
+                                {"l1_velocity", errors.velocity},
+                                {"l1_pressure", errors.pressure},
+                                {"particles_compared", errors.particles}};
+    }
     if (drag.active())
         result["drag"] = drag.finish(initial_conditions_report.value("medium_density", 0.0));
     require_valid(result, "result", "result record");

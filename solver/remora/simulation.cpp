@@ -36,11 +36,29 @@ Simulation::Simulation(const Scene& scene, Particles particles)
     compute_forces();
 }
 
+void Simulation::find_neighbours() {
+    const Box& box = scene_.box;
+    if (verlet_.built() && solve_smoothing_lengths_in_list(particles_, box, scene_.sph, verlet_) &&
+        verlet_.covers(particles_, box)) {
+        verlet_.select_interacting(particles_, neighbours_);
+        return;
+    }
+    solve_smoothing_lengths(particles_, box, scene_.sph, grid_, steps_);
+    // Particles in cell order, so that neighbours sit close in memory; the half-step state
+    // moves with them.
+    particles_.reorder(grid_.order(), reorder_scratch_);
+    for (auto* half : {&half_.vx, &half_.vy, &half_.vz, &half_.u})
+        reorder_values(grid_.order(), *half, reorder_scratch_.values);
+    const double skin = scene_.sph.neighbour_skin;
+    grid_.build(particles_, box, cell_size_per_h * (1.0 + skin) * mean_smoothing_length());
+    verlet_.build(particles_, box, grid_, skin);
+    verlet_.select_interacting(particles_, neighbours_);
+}
+
 void Simulation::compute_forces() {
-    solve_smoothing_lengths(particles_, scene_.box, scene_.sph, grid_, steps_);
-    build_neighbour_list(particles_, scene_.box, grid_, neighbours_);
+    find_neighbours();
     if (scene_.collisionless_clump) remove_cross_phase_pairs(particles_, neighbours_);
-    compute_density(particles_, scene_.box, neighbours_, scene_.sph);
+    compute_density(particles_, neighbours_, scene_.sph);
     apply_equation_of_state(particles_, scene_.eos);
     if (scene_.viscosity.balsara) compute_balsara_factor(particles_, scene_.box, neighbours_);
     pair_interactions_ += compute_hydro_forces(particles_, scene_.box, neighbours_, scene_);
@@ -58,53 +76,59 @@ TimestepLimit Simulation::next_timestep() const {
     return compute_timestep(particles_, scene_.integrator, scene_.viscosity);
 }
 
-void Simulation::step(double dt) {
-    // Particles in cell order, so that neighbours sit close in memory. The grid that
-    // compute_forces builds at the drifted positions is then nearly in order too.
-    grid_.build(particles_, scene_.box, mean_smoothing_length());
-    particles_.reorder(grid_.order(), reorder_scratch_);
+namespace {
 
-    double* x = particles_.data(Field::position_x);
-    double* y = particles_.data(Field::position_y);
-    double* z = particles_.data(Field::position_z);
-    double* vx = particles_.data(Field::velocity_x);
-    double* vy = particles_.data(Field::velocity_y);
-    double* vz = particles_.data(Field::velocity_z);
-    double* u = particles_.data(Field::internal_energy);
-    const double* ax = particles_.data(Field::acceleration_x);
-    const double* ay = particles_.data(Field::acceleration_y);
-    const double* az = particles_.data(Field::acceleration_z);
-    const double* du = particles_.data(Field::internal_energy_rate);
+// What a kick reads and writes.
+struct KickFields {
+    double *vx, *vy, *vz, *u;
+    const double *ax, *ay, *az, *du;
+};
+
+KickFields kick_fields(Particles& particles) {
+    return {particles.data(Field::velocity_x),     particles.data(Field::velocity_y),
+            particles.data(Field::velocity_z),     particles.data(Field::internal_energy),
+            particles.data(Field::acceleration_x), particles.data(Field::acceleration_y),
+            particles.data(Field::acceleration_z), particles.data(Field::internal_energy_rate)};
+}
+
+} // namespace
+
+void Simulation::step(double dt) {
     const Box& box = scene_.box;
     const double half_dt = 0.5 * dt;
     const std::size_t count = particles_.size();
-
+    double* x = particles_.data(Field::position_x);
+    double* y = particles_.data(Field::position_y);
+    double* z = particles_.data(Field::position_z);
+    const KickFields before = kick_fields(particles_);
     // Kick to the half step, drift, and predict v and u at the end of the step for the forces.
 #pragma omp parallel for
     for (std::size_t i = 0; i < count; ++i) {
-        half_.vx[i] = vx[i] + half_dt * ax[i];
-        half_.vy[i] = vy[i] + half_dt * ay[i];
-        half_.vz[i] = vz[i] + half_dt * az[i];
-        half_.u[i] = u[i] + half_dt * du[i];
+        half_.vx[i] = before.vx[i] + half_dt * before.ax[i];
+        half_.vy[i] = before.vy[i] + half_dt * before.ay[i];
+        half_.vz[i] = before.vz[i] + half_dt * before.az[i];
+        half_.u[i] = before.u[i] + half_dt * before.du[i];
         x[i] = box.wrap(x[i] + dt * half_.vx[i], 0);
         y[i] = box.wrap(y[i] + dt * half_.vy[i], 1);
         z[i] = box.wrap(z[i] + dt * half_.vz[i], 2);
-        vx[i] = half_.vx[i] + half_dt * ax[i];
-        vy[i] = half_.vy[i] + half_dt * ay[i];
-        vz[i] = half_.vz[i] + half_dt * az[i];
-        u[i] = half_.u[i] + half_dt * du[i];
+        before.vx[i] = half_.vx[i] + half_dt * before.ax[i];
+        before.vy[i] = half_.vy[i] + half_dt * before.ay[i];
+        before.vz[i] = half_.vz[i] + half_dt * before.az[i];
+        before.u[i] = half_.u[i] + half_dt * before.du[i];
     }
     time_ += dt;
     ++steps_;
     compute_forces();
 
-    // Closing kick with the new forces.
+    // Closing kick with the new forces. compute_forces may have reordered the particles, so
+    // the fields are looked up again.
+    const KickFields after = kick_fields(particles_);
 #pragma omp parallel for
     for (std::size_t i = 0; i < count; ++i) {
-        vx[i] = half_.vx[i] + half_dt * ax[i];
-        vy[i] = half_.vy[i] + half_dt * ay[i];
-        vz[i] = half_.vz[i] + half_dt * az[i];
-        u[i] = half_.u[i] + half_dt * du[i];
+        after.vx[i] = half_.vx[i] + half_dt * after.ax[i];
+        after.vy[i] = half_.vy[i] + half_dt * after.ay[i];
+        after.vz[i] = half_.vz[i] + half_dt * after.az[i];
+        after.u[i] = half_.u[i] + half_dt * after.du[i];
     }
     if (forcing_) forcing_force_ = forcing_->apply(particles_, dt);
     check_particles(particles_, steps_);

@@ -7,6 +7,7 @@
 #include "remora/particles.hpp"
 #include "remora/spec/scene.hpp"
 #include "remora/timestep.hpp"
+#include "remora/verlet_list.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -40,9 +41,14 @@ public:
     long steps() const { return steps_; }
     std::uint64_t pair_interactions() const { return pair_interactions_; }
     std::uint64_t particle_updates() const { return particle_updates_; }
+    // How many times the Verlet list was built (once per cell search).
+    long neighbour_list_builds() const { return verlet_.builds(); }
 
 private:
     void compute_forces();
+    // Smoothing lengths and the interacting pairs: from the Verlet list while it covers every
+    // pair, else from a cell search that also rebuilds the list and reorders the particles.
+    void find_neighbours();
     double mean_smoothing_length() const;
 
     // The leapfrog's half-step velocities and energies: integrator state, not particle
@@ -54,12 +60,13 @@ private:
     Scene scene_;
     Particles particles_;
     CellGrid grid_;
-    NeighbourList neighbours_;
+    VerletList verlet_;
+    NeighbourList neighbours_; // the interacting pairs
     HalfStep half_;
     std::unique_ptr<gravity::GravityModule> gravity_;
     std::optional<ConstantVelocityForcing> forcing_;
     Vector3 forcing_force_{};
-    std::vector<double> reorder_scratch_;
+    ReorderScratch reorder_scratch_;
     double time_ = 0.0;
     long steps_ = 0;
     std::uint64_t pair_interactions_ = 0;

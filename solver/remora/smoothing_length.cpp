@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <span>
 #include <sstream>
 
 namespace remora {
@@ -21,47 +22,43 @@ constexpr double count_factor = 32.0 / 3.0;
 // needs no second search.
 constexpr double search_margin = 1.25;
 
-// Cell side in units of the mean h. Each cell's candidates are gathered once for all its
-// particles: larger cells share that cost more widely, smaller ones scan fewer candidates.
-// 1.5 was the fastest of 1, 1.5, 2 and 3 on a 64 000-particle random box (2026-12-12).
-constexpr double cell_size_per_h = 1.5;
-
 struct CountAndSlope {
     double count = 0.0; // N_i(h)
     double slope = 0.0; // dN_i/dh
 };
 
-CountAndSlope count_and_slope(const std::vector<double>& distances_squared, double h) {
-    const double support_squared = 4.0 * h * h;
+// Over the distances r_ij, self excluded (it adds w(0) = 1 and no slope). Branch-free, so
+// that the loop vectorises: every Newton step runs it once.
+CountAndSlope count_and_slope(std::span<const double> distances, double h) {
     const double inverse_h = 1.0 / h;
-    CountAndSlope result;
-    for (const double r_squared : distances_squared) {
-        if (r_squared >= support_squared) continue;
-        const double q = std::sqrt(r_squared) * inverse_h;
-        result.count += kernel::shape(q);
-        result.slope -= kernel::shape_derivative(q) * q * inverse_h; // d w(r/h) / dh
+    const double* __restrict r = distances.data();
+    double count = 1.0, slope = 0.0;
+#pragma omp simd reduction(+ : count, slope)
+    for (std::size_t k = 0; k < distances.size(); ++k) {
+        const double q = r[k] * inverse_h;
+        count += kernel::shape_blended(q);
+        slope += kernel::shape_derivative_blended(q) * q;
     }
-    result.count *= count_factor;
-    result.slope *= count_factor;
-    return result;
+    return {count_factor * count, -count_factor * slope * inverse_h}; // d w(r/h)/dh
 }
 
-// Squared distances to every particle within radius of i, self included.
+// Distances to every particle within radius of i but itself.
 void collect_distances(const Particles& particles, const Box& box, const CellGrid& grid,
-                       std::size_t i, double radius, std::vector<double>& distances_squared) {
+                       std::size_t i, double radius, std::vector<double>& distances) {
     // Raw pointers: the push_back below could alias a vector's storage for the compiler.
     const double* __restrict x = particles.data(Field::position_x);
     const double* __restrict y = particles.data(Field::position_y);
     const double* __restrict z = particles.data(Field::position_z);
     const double xi = x[i], yi = y[i], zi = z[i];
     const double radius_squared = radius * radius;
-    distances_squared.clear();
+    distances.clear();
     grid.for_each_candidate(xi, yi, zi, radius, [&](std::uint32_t j) {
+        if (j == i) return;
         const double dx = box.separation(xi, x[j], 0);
         const double dy = box.separation(yi, y[j], 1);
         const double dz = box.separation(zi, z[j], 2);
         const double r_squared = dx * dx + dy * dy + dz * dz;
-        if (r_squared < radius_squared) distances_squared.push_back(r_squared);
+        if (r_squared < radius_squared) distances.push_back(std::sqrt(r_squared));
     });
 }
 
@@ -73,14 +70,14 @@ enum class Outcome { converged, needs_wider_search, failed };
 
 // Root search on the collected distances. The count rises monotonically with h, so a
 // bisection bracket [low, high] safeguards every Newton step.
-Outcome solve_within(const std::vector<double>& distances_squared, double h_limit,
-                     const SphConfig& config, double& h, int& iterations) {
+Outcome solve_within(std::span<const double> distances, double h_limit, const SphConfig& config,
+                     double& h, int& iterations) {
     const double tolerance = config.h_tolerance * config.neighbours;
     double low = 0.0, high = h_limit;
     bool bracketed_above = false; // has a count above the target been seen?
     h = std::clamp(h, config.h_min, h_limit);
     for (; iterations < config.h_max_iterations; ++iterations) {
-        const auto [count, slope] = count_and_slope(distances_squared, h);
+        const auto [count, slope] = count_and_slope(distances, h);
         const double residual = count - config.neighbours;
         if (std::abs(residual) <= tolerance) return Outcome::converged;
         if (residual > 0.0 && h <= config.h_min) {
@@ -106,13 +103,12 @@ enum class Failure { none, not_converged, too_wide };
 // counting on from the iterations already spent.
 Failure solve_wider(const Particles& particles, const Box& box, const CellGrid& grid,
                     const SphConfig& config, std::size_t i, double radius, double& h,
-                    int& iterations, std::vector<double>& distances_squared) {
+                    int& iterations, std::vector<double>& distances) {
     for (;;) {
         if (radius >= grid.max_radius()) return Failure::too_wide;
         radius = std::min(1.5 * radius, grid.max_radius());
-        collect_distances(particles, box, grid, i, radius, distances_squared);
-        const Outcome outcome =
-            solve_within(distances_squared, 0.5 * radius, config, h, iterations);
+        collect_distances(particles, box, grid, i, radius, distances);
+        const Outcome outcome = solve_within(distances, 0.5 * radius, config, h, iterations);
         if (outcome == Outcome::converged) return Failure::none;
         if (outcome == Outcome::failed) return Failure::not_converged;
     }
@@ -160,15 +156,16 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
     Failure failure = Failure::none;
     for_each_particle_with_candidates(
         particles, box, grid, radius_of_cell, [&](std::uint32_t i, const CandidateBlock& block) {
-            thread_local std::vector<double> distances_squared; // reused, never shrunk
+            thread_local std::vector<double> distances; // reused, never shrunk
             const double radius = std::min(2.0 * search_margin * h[i], grid.max_radius());
             const double radius_squared = radius * radius;
-            distances_squared.clear();
-            for (const double r_squared : block.distance_squared)
-                if (r_squared < radius_squared) distances_squared.push_back(r_squared);
+            distances.clear();
+            for (std::size_t k = 0; k < block.index.size(); ++k)
+                if (block.distance_squared[k] < radius_squared && block.index[k] != i)
+                    distances.push_back(std::sqrt(block.distance_squared[k]));
             int iterations = 0;
             Failure outcome = Failure::none;
-            switch (solve_within(distances_squared, 0.5 * radius, config, h[i], iterations)) {
+            switch (solve_within(distances, 0.5 * radius, config, h[i], iterations)) {
             case Outcome::converged:
                 break;
             case Outcome::failed:
@@ -176,7 +173,7 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
                 break;
             case Outcome::needs_wider_search:
                 outcome = solve_wider(particles, box, grid, config, i, radius, h[i], iterations,
-                                      distances_squared);
+                                      distances);
             }
             for (int seen = max_iterations.load(); iterations > seen;)
                 max_iterations.compare_exchange_weak(seen, iterations);
@@ -190,6 +187,33 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
     if (first_failed < count) report_failure(particles, config, first_failed, failure, step);
     grid.build(particles, box, cell_size_per_h * mean_of(h));
     return {max_iterations.load()};
+}
+
+bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const SphConfig& config,
+                                     VerletList& list) {
+    const double* __restrict x = particles.data(Field::position_x);
+    const double* __restrict y = particles.data(Field::position_y);
+    const double* __restrict z = particles.data(Field::position_z);
+    double* h = particles.data(Field::smoothing_length);
+    const NeighbourList& pairs = list.pairs();
+    double* __restrict distance = list.distances();
+    const std::size_t count = particles.size();
+    bool solved = true;
+#pragma omp parallel for schedule(dynamic, 256) reduction(&& : solved)
+    for (std::size_t i = 0; i < count; ++i) {
+        const std::uint64_t begin = pairs.offsets[i], end = pairs.offsets[i + 1];
+        for (std::uint64_t k = begin; k < end; ++k) {
+            const std::uint32_t j = pairs.indices[k];
+            const double dx = box.separation(x[i], x[j], 0);
+            const double dy = box.separation(y[i], y[j], 1);
+            const double dz = box.separation(z[i], z[j], 2);
+            distance[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
+        }
+        int iterations = 0;
+        solved = solved && solve_within({distance + begin, distance + end}, 0.5 * list.reach(i),
+                                        config, h[i], iterations) == Outcome::converged;
+    }
+    return solved;
 }
 
 } // namespace remora

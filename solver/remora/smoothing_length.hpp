@@ -7,6 +7,7 @@
 #include "remora/neighbours.hpp"
 #include "remora/particles.hpp"
 #include "remora/spec/scene.hpp"
+#include "remora/verlet_list.hpp"
 
 namespace remora {
 
@@ -19,5 +20,13 @@ struct SmoothingLengthStats {
 // particle when an iteration does not converge or needs a support wider than the box allows.
 SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& box,
                                              const SphConfig& config, CellGrid& grid, long step);
+
+// The same solve over the pairs of a Verlet list, with no cell search: each root is sought
+// within the reach the list was built with. Records each pair's distance in the list. Returns
+// false, with h left at usable starting values, when a root lies beyond that reach or an iteration
+// does not converge; the caller then rebuilds with solve_smoothing_lengths, which reports a real
+// failure.
+bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const SphConfig& config,
+                                     VerletList& list);
 
 } // namespace remora

@@ -239,6 +239,26 @@ TEST(Expand, PresetPointSetsSeveralFieldsTogether) {
     EXPECT_EQ(points[1].coordinates["medium"], medium.values[1]);
 }
 
+TEST(Expand, SettingsPresetAppliesNamedGroupsAndPointerObjects) {
+    const Axis settings{
+        "settings", "settings", {"paper", "reference", "fast", json{{"/sph/neighbours", 40}}}};
+    const std::vector<GridPoint> points = expand(resolved_drag_scene(), {settings});
+    ASSERT_EQ(points.size(), 4u);
+    EXPECT_EQ(points[0].scene, resolved_drag_scene()); // the study's own settings
+    EXPECT_EQ(points[1].scene["/integrator/courant"_json_pointer], 0.15);
+    EXPECT_EQ(points[1].scene["/sph/h_tolerance"_json_pointer], 1e-8);
+    EXPECT_EQ(points[1].scene["/gravity/type"_json_pointer], "periodic");
+    EXPECT_NE(points[2].scene, resolved_drag_scene());
+    EXPECT_EQ(points[2].scene["/gravity/type"_json_pointer], "clump");
+    EXPECT_EQ(points[3].scene["/sph/neighbours"_json_pointer], 40);
+    const std::string message = invalid_argument_message([] {
+        expand(resolved_drag_scene(), {{"settings", "settings", {"fastest"}}});
+    });
+    EXPECT_TRUE(contains(message, "fastest")) << message;
+    EXPECT_THROW(expand(resolved_drag_scene(), {{"settings", "settings", {3}}}),
+                 std::invalid_argument);
+}
+
 TEST(Expand, MissingPointerThrowsNamingAxisAndPointer) {
     const std::string message = invalid_argument_message([] {
         expand(resolved_drag_scene(), {{"symmetrisation", "/sph/symetrisation", {"geometric"}}});

@@ -5,6 +5,7 @@
 #include "remora/diagnostics.hpp"
 #include "remora/eos.hpp"
 #include "remora/ic/initial_conditions.hpp"
+#include "remora/measure/shock_tube_errors.hpp"
 #include "remora/run.hpp"
 #include "remora/spec/scene_file.hpp"
 
@@ -38,32 +39,25 @@ SodErrors run_sod(int dense_cells_across, std::optional<double> neighbours = std
     integrate(simulation);
     const ConservedTotals final = conserved_totals(simulation.particles());
 
-    const analytic::RiemannSolution exact({1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, scene.eos.gamma);
     const Particles& particles = simulation.particles();
-    SodErrors errors;
+    // Away from the mirrored interface at x = 0 (= 2), whose waves stay outside the scene's
+    // window, 0.6 < x < 1.4.
+    const measure::ShockTubeErrors l1 = measure::shock_tube_errors(
+        particles, scene.shock_tube.value(), scene.eos.gamma, simulation.time());
+    SodErrors errors{l1.density, l1.velocity, l1.pressure, 0.0, 0.0, l1.particles};
+    const analytic::RiemannSolution exact({1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, scene.eos.gamma);
     std::size_t star_particles = 0;
-    // Away from the mirrored interface at x = 0 (= 2), whose waves stay outside 0.6 < x < 1.4.
     for (std::size_t i = 0; i < particles.size(); ++i) {
         const double x = particles[Field::position_x][i];
-        if (x < 0.6 || x > 1.4) continue;
-        const analytic::GasState state = exact.sample((x - 1.0) / simulation.time());
-        const double density = particles[Field::density][i];
-        const double pressure =
-            ideal_gas_pressure(scene.eos.gamma, density, particles[Field::internal_energy][i]);
-        errors.density += std::abs(density - state.density);
-        errors.velocity += std::abs(particles[Field::velocity_x][i] - state.velocity);
-        errors.pressure += std::abs(pressure - state.pressure);
-        ++errors.particles;
         // At t = 0.2 the exact tail is at x = 0.966 and the contact at x = 1.168.
         if (x > 1.0 && x < 1.12) {
-            errors.star_pressure += pressure;
+            errors.star_pressure +=
+                ideal_gas_pressure(scene.eos.gamma, particles[Field::density][i],
+                                   particles[Field::internal_energy][i]);
             ++star_particles;
         }
     }
     errors.star_pressure /= static_cast<double>(star_particles);
-    errors.density /= static_cast<double>(errors.particles);
-    errors.velocity /= static_cast<double>(errors.particles);
-    errors.pressure /= static_cast<double>(errors.particles);
     errors.energy_drift =
         std::abs(final.total_energy() - initial.total_energy()) / initial.total_energy();
     std::printf("Sod, N_SPH %g, %d dense cells across (%zu particles): L1 rho %.4e, v %.4e, "

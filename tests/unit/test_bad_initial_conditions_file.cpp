@@ -222,10 +222,12 @@ void write_valid_snapshot(const fs::path& file) {
     if (particles.size() != particle_count)
         throw std::logic_error("the tiny scene no longer has " + std::to_string(particle_count) +
                                " particles");
-    for (std::size_t i = 0; i < particles.size(); ++i)
-        particles.ids()[i] = id_of(i);
     const Simulation simulation(scene, std::move(particles));
-    write_snapshot(file, simulation.particles(), scene.box, 0.0, UnitSystem{}, "{}");
+    // Ids by file slot: the simulation keeps its particles in cell order.
+    Particles written = simulation.particles();
+    for (std::size_t i = 0; i < written.size(); ++i)
+        written.ids()[i] = id_of(i);
+    write_snapshot(file, written, scene.box, 0.0, UnitSystem{}, "{}");
 }
 
 // The tiny scene, starting from the given file instead of its generated lattice.

@@ -32,7 +32,7 @@ std::vector<double> balsara_factors(bool shear) {
     NeighbourList list;
     solve_smoothing_lengths(particles, scene.box, scene.sph, grid, 0);
     build_neighbour_list(particles, scene.box, grid, list);
-    compute_density(particles, scene.box, list, scene.sph);
+    compute_density(particles, list, scene.sph);
     apply_equation_of_state(particles, scene.eos);
     compute_balsara_factor(particles, scene.box, list);
     return particles[Field::balsara_factor];

@@ -21,6 +21,17 @@ double kernel_volume_integral(double h, int intervals) {
     return 4.0 * std::numbers::pi * sum;
 }
 
+// The branch-free forms the vectorised loops use are the same functions: to round-off, on a
+// grid that includes both joins and points beyond the support.
+TEST(Kernel, BlendedFormsMatchThePiecewiseOnes) {
+    for (int k = 0; k <= 2500; ++k) {
+        const double q = 0.001 * k;
+        EXPECT_NEAR(kernel::shape_blended(q), kernel::shape(q), 1e-15) << "q = " << q;
+        EXPECT_NEAR(kernel::shape_derivative_blended(q), kernel::shape_derivative(q), 1e-15)
+            << "q = " << q;
+    }
+}
+
 TEST(Kernel, IntegratesToOne) {
     // Midpoint error is O(dr^2) ~ 1e-8 at 20000 intervals.
     for (const double h : {0.01, 0.3, 1.0, 7.5})

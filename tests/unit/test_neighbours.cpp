@@ -1,10 +1,15 @@
 // The neighbour search against brute force over a parameter grid (particle count, smoothing
-// length spread, periodic or open), in the style of Cornerstone's findneighbors test.
+// length spread, periodic or open), in the style of Cornerstone's findneighbors test; and the
+// Verlet list, whose reused pairs must equal brute force whenever covers() accepts them.
 #include "remora/neighbours.hpp"
+#include "remora/smoothing_length.hpp"
+#include "remora/verlet_list.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numeric>
 #include <random>
 #include <set>
 #include <tuple>
@@ -97,6 +102,124 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Combine(::testing::Values(std::size_t{1}, std::size_t{50}, std::size_t{800}),
                        ::testing::Values(0.02, 0.06, 0.12), // 2 h_max < half the box
                        ::testing::Values(0.0, 0.5), ::testing::Bool()));
+
+// The interacting pairs a reused list yields, per particle, checked against brute force.
+void expect_brute_force_pairs(const Particles& particles, const Box& box, VerletList& verlet) {
+    NeighbourList interacting;
+    verlet.select_interacting(particles, interacting);
+    ASSERT_EQ(interacting.size(), particles.size());
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        const std::set<std::uint32_t> found(interacting.indices.begin() + interacting.offsets[i],
+                                            interacting.indices.begin() +
+                                                interacting.offsets[i + 1]);
+        ASSERT_EQ(found.size(), interacting.count(i)) << "duplicate neighbour of " << i;
+        ASSERT_EQ(found, brute_force(particles, box, i)) << "particle " << i;
+    }
+}
+
+// Moves every particle by a random vector of the given length and wraps it into the box.
+void displace(Particles& particles, const Box& box, double length, std::uint64_t seed) {
+    std::mt19937_64 random(seed);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        double d[3] = {normal(random), normal(random), normal(random)};
+        const double norm = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        int axis = 0;
+        for (const Field f : {Field::position_x, Field::position_y, Field::position_z}) {
+            double& x = particles[f][i];
+            x = x + length * d[axis] / norm;
+            x = box.periodic ? box.wrap(x, axis) : x;
+            ++axis;
+        }
+    }
+}
+
+SphConfig verlet_test_config() {
+    SphConfig config;
+    config.neighbours = 40;
+    config.h_tolerance = 1e-8;
+    return config;
+}
+
+// periodic, skin, displacement in units of skin * mean h.
+using VerletCase = std::tuple<bool, double, double>;
+
+class VerletReuse : public ::testing::TestWithParam<VerletCase> {};
+
+// The path a step takes: solve h on the reused list, check covers(), select the pairs. A small
+// displacement must be accepted and then give exactly the brute-force pairs; a displacement of
+// several skins must be refused, so that the test can fail both ways.
+TEST_P(VerletReuse, AcceptedListGivesBruteForcePairs) {
+    const auto [periodic, skin, displacement] = GetParam();
+    const Box box{{1.0, 0.8, 1.0}, periodic};
+    Particles particles = random_particles(1500, 0.05, 0.0, 29);
+    const SphConfig config = verlet_test_config();
+    CellGrid grid;
+    solve_smoothing_lengths(particles, box, config, grid, 0);
+    const auto& h = particles[Field::smoothing_length];
+    const double h_mean = std::accumulate(h.begin(), h.end(), 0.0) / static_cast<double>(h.size());
+    grid.build(particles, box, 1.5 * (1.0 + skin) * h_mean);
+    VerletList verlet;
+    EXPECT_FALSE(verlet.covers(particles, box)); // nothing built yet
+    verlet.build(particles, box, grid, skin);
+    displace(particles, box, displacement * skin * h_mean, 31);
+    const bool solved = solve_smoothing_lengths_in_list(particles, box, config, verlet);
+    const bool covered = solved && verlet.covers(particles, box);
+    EXPECT_EQ(covered, displacement < 1.0) << "displacement " << displacement << " skins";
+    if (covered) expect_brute_force_pairs(particles, box, verlet);
+}
+
+INSTANTIATE_TEST_SUITE_P(Grid, VerletReuse,
+                         ::testing::Combine(::testing::Bool(), ::testing::Values(0.1, 0.3),
+                                            ::testing::Values(0.05, 0.2, 4.0)));
+
+// The list's distances for the current positions, by brute force, for tests that set h by
+// hand rather than solve it.
+void measure_list_distances(const Particles& particles, const Box& box, VerletList& verlet) {
+    const NeighbourList& pairs = verlet.pairs();
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+        for (std::uint64_t k = pairs.offsets[i]; k < pairs.offsets[i + 1]; ++k) {
+            double r_squared = 0.0;
+            int axis = 0;
+            for (const Field f : {Field::position_x, Field::position_y, Field::position_z}) {
+                const double d =
+                    box.separation(particles[f][i], particles[f][pairs.indices[k]], axis++);
+                r_squared += d * d;
+            }
+            verlet.distances()[k] = std::sqrt(r_squared);
+        }
+}
+
+// A clump of its own phase, with smoothing lengths below the medium's, moving as a whole by
+// three times what its own skin allows, keeps the list: the bound measures each group against
+// its own mean motion (verlet_list.cpp). Measured as one group, the same move is refused.
+TEST(VerletReuse, ClumpMovingAsAWholeKeepsItsList) {
+    const Box box{{1.0, 0.8, 1.0}, true};
+    Particles particles = random_particles(2000, 0.05, 0.0, 37);
+    particles.enable(Field::phase);
+    std::mt19937_64 random(41);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    const std::size_t clump = 200; // the last 200, in a cube of side 0.1, with h = 0.01
+    const double h_clump = 0.01, skin = 0.3;
+    for (std::size_t i = particles.size() - clump; i < particles.size(); ++i) {
+        particles[Field::position_x][i] = 0.5 + 0.05 * unit(random);
+        particles[Field::position_y][i] = 0.4 + 0.05 * unit(random);
+        particles[Field::position_z][i] = 0.5 + 0.05 * unit(random);
+        particles[Field::phase][i] = 1.0;
+        particles[Field::smoothing_length][i] = h_clump;
+    }
+    CellGrid grid;
+    grid.build(particles, box, 1.5 * (1.0 + skin) * 0.05);
+    VerletList verlet;
+    verlet.build(particles, box, grid, skin);
+    for (std::size_t i = particles.size() - clump; i < particles.size(); ++i)
+        particles[Field::position_x][i] += 3.0 * skin * h_clump;
+    measure_list_distances(particles, box, verlet);
+    ASSERT_TRUE(verlet.covers(particles, box));
+    expect_brute_force_pairs(particles, box, verlet);
+    std::fill(particles[Field::phase].begin(), particles[Field::phase].end(), 0.0);
+    EXPECT_FALSE(verlet.covers(particles, box));
+}
 
 } // namespace
 } // namespace remora

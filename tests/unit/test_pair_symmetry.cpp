@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace remora {
@@ -31,18 +32,21 @@ RandomPair random_pair(std::mt19937_64& random) {
         pair.vi[a] = 2.0 * unit(random) - 1.0;
         pair.vj[a] = 2.0 * unit(random) - 1.0;
     }
+    const double r = std::sqrt(dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]);
     pair.forward = {dx[0],
                     dx[1],
                     dx[2],
                     pair.vi[0] - pair.vj[0],
                     pair.vi[1] - pair.vj[1],
-                    pair.vi[2] - pair.vj[2]};
+                    pair.vi[2] - pair.vj[2],
+                    r};
     pair.reverse = {-dx[0],
                     -dx[1],
                     -dx[2],
                     pair.vj[0] - pair.vi[0],
                     pair.vj[1] - pair.vi[1],
-                    pair.vj[2] - pair.vi[2]};
+                    pair.vj[2] - pair.vi[2],
+                    r};
     pair.i = {0.5 + unit(random), h_i, 0.5 + unit(random), 0.5 + unit(random),
               0.5 + unit(random), 1.0};
     pair.j = {0.5 + unit(random), h_j, 0.5 + unit(random), 0.5 + unit(random),

@@ -193,6 +193,7 @@ void from_json(const json& object, Scene& scene) {
     read(sph, "h_min", scene.sph.h_min);
     read(sph, "h_tolerance", scene.sph.h_tolerance);
     read(sph, "h_max_iterations", scene.sph.h_max_iterations);
+    read(sph, "neighbour_skin", scene.sph.neighbour_skin);
     read(sph, "density_form", scene.sph.density_form);
     read(sph, "symmetrisation", scene.sph.symmetrisation);
 
@@ -225,6 +226,17 @@ void from_json(const json& object, Scene& scene) {
     read(measurement, "local_window", scene.measurement.local_window);
     read(measurement, "remora_radius", scene.measurement.remora_radius);
     read(measurement, "remora_speed_fraction", scene.measurement.remora_speed_fraction);
+    if (measurement.contains("shock_tube")) {
+        const json& tube = measurement.at("shock_tube");
+        ShockTubeConfig config;
+        read(tube, "interface", config.interface);
+        read(tube, "window", config.window);
+        for (auto [side, state] : {std::pair{"left", &config.left}, {"right", &config.right}}) {
+            read(tube.at(side), "density", state->density);
+            read(tube.at(side), "pressure", state->pressure);
+        }
+        scene.shock_tube = config;
+    }
 
     scene.initial_conditions = initial_conditions_from_json(object.at("initial_conditions"));
 
@@ -241,10 +253,13 @@ void to_json(json& object, const Scene& scene) {
     object["seed"] = scene.seed;
     object["box"] = {{"size", scene.box.size}, {"periodic", scene.box.periodic}};
     object["eos"] = {{"gamma", scene.eos.gamma}};
-    object["sph"] = {
-        {"neighbours", scene.sph.neighbours},     {"h_min", scene.sph.h_min},
-        {"h_tolerance", scene.sph.h_tolerance},   {"h_max_iterations", scene.sph.h_max_iterations},
-        {"density_form", scene.sph.density_form}, {"symmetrisation", scene.sph.symmetrisation}};
+    object["sph"] = {{"neighbours", scene.sph.neighbours},
+                     {"h_min", scene.sph.h_min},
+                     {"h_tolerance", scene.sph.h_tolerance},
+                     {"h_max_iterations", scene.sph.h_max_iterations},
+                     {"neighbour_skin", scene.sph.neighbour_skin},
+                     {"density_form", scene.sph.density_form},
+                     {"symmetrisation", scene.sph.symmetrisation}};
     object["viscosity"] = {{"type", "monaghan"},
                            {"alpha", scene.viscosity.alpha},
                            {"beta", scene.viscosity.beta},
@@ -270,6 +285,12 @@ void to_json(json& object, const Scene& scene) {
                              {"local_window", scene.measurement.local_window},
                              {"remora_radius", scene.measurement.remora_radius},
                              {"remora_speed_fraction", scene.measurement.remora_speed_fraction}};
+    if (const auto& tube = scene.shock_tube)
+        object["measurement"]["shock_tube"] = {
+            {"interface", tube->interface},
+            {"window", tube->window},
+            {"left", {{"density", tube->left.density}, {"pressure", tube->left.pressure}}},
+            {"right", {{"density", tube->right.density}, {"pressure", tube->right.pressure}}}};
     object["initial_conditions"] = initial_conditions_to_json(scene.initial_conditions);
     object["output"] = {{"snapshot_times", scene.output.snapshot_times},
                         {"final_snapshot", scene.output.final_snapshot}};

@@ -31,6 +31,10 @@ struct SphConfig {
     double h_min = 0.0;        // floor on the smoothing length
     double h_tolerance = 1e-6; // relative tolerance on the neighbour count
     int h_max_iterations = 64;
+    // Verlet-list skin: lists hold pairs within 2 (1 + skin) h and are kept while no pair
+    // within 2h can be missing (verlet_list.hpp). A cost setting only: results change by
+    // the rounding of a different summation order.
+    double neighbour_skin = 0.2;
     DensityForm density_form = DensityForm::gather;
     Symmetrisation symmetrisation = Symmetrisation::arithmetic;
 };
@@ -152,6 +156,19 @@ struct DragMeasurementConfig {
     double remora_speed_fraction = 1.0; // and move with the clump to within this x V on average
 };
 
+// A shock tube measured against its exact solution at the end of the run
+// (measure/shock_tube_errors.hpp): the initial discontinuity, the window compared, and the
+// two states.
+struct ShockTubeState {
+    double density = 1.0;
+    double pressure = 1.0;
+};
+struct ShockTubeConfig {
+    double interface = 0.0;
+    std::array<double, 2> window{};
+    ShockTubeState left, right;
+};
+
 struct OutputConfig {
     std::vector<double> snapshot_times;
     bool final_snapshot = true;
@@ -172,7 +189,8 @@ struct Scene {
     GravityConfig gravity;
     ClumpMode clump_mode = ClumpMode::free; // drag scenes only
     DragMeasurementConfig measurement;      // drag scenes only
-    bool collisionless_clump = false;       // drag scenes: no hydro between clump and gas
+    std::optional<ShockTubeConfig> shock_tube;
+    bool collisionless_clump = false; // drag scenes: no hydro between clump and gas
     InitialConditions initial_conditions;
     OutputConfig output;
 };

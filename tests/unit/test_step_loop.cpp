@@ -1,0 +1,93 @@
+// The step loop: reusing Verlet lists changes a run only by the rounding of another summation
+// order, and once its buffers are sized a step allocates nothing.
+#include "remora/simulation.hpp"
+#include "support/scenes.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<long> allocations{0};
+}
+
+// Every allocation of this test executable is counted; nothing else changes.
+void* operator new(std::size_t size) {
+    allocations.fetch_add(1, std::memory_order_relaxed);
+    if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
+    throw std::bad_alloc();
+}
+void operator delete(void* memory) noexcept {
+    std::free(memory);
+}
+void operator delete(void* memory, std::size_t) noexcept {
+    std::free(memory);
+}
+
+namespace remora {
+namespace {
+
+// h converged to round-off, so that both runs find the same h whatever their starting points
+// (at the default 1e-6 on the count, the two solves stop one Newton step apart now and then,
+// and the runs then differ by that tolerance: 7e-10 of the box after 40 steps).
+Simulation random_box(double skin) {
+    Scene scene = testing::periodic_box_scene();
+    scene.sph.neighbour_skin = skin;
+    scene.sph.h_tolerance = 1e-12;
+    return Simulation(scene, testing::random_hot_particles(scene, 2000, 0.3, 5));
+}
+
+// 40 steps of a random box with supersonic noise, with the list reused (skin 0.2: 12 cell
+// searches) and with a cell search at every step (skin 0). Only the summation order differs:
+// the positions agreed to 4.4e-16 of the box when measured (2026-12-12). The bound, 1e-13,
+// leaves room for rounding's growth; a missed pair changes a particle's force by that pair's
+// whole share.
+TEST(StepLoop, ReusedListsMatchACellSearchEveryStep) {
+    Simulation reused = random_box(0.2), searched = random_box(0.0);
+    for (int step = 0; step < 40; ++step) {
+        const double dt = searched.next_timestep().dt;
+        reused.step(dt);
+        searched.step(dt);
+    }
+    EXPECT_GT(searched.neighbour_list_builds(), 40);
+    EXPECT_LT(reused.neighbour_list_builds(), 20);
+    // Each run keeps its particles in its own cell order: compare by id.
+    const Particles& a = reused.particles();
+    const Particles& b = searched.particles();
+    std::vector<std::size_t> slot_of_id(a.size() + 1);
+    for (std::size_t k = 0; k < b.size(); ++k)
+        slot_of_id[b.ids()[k]] = k;
+    double largest = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const std::size_t j = slot_of_id[a.ids()[i]];
+        for (const Field field : {Field::position_x, Field::position_y, Field::position_z}) {
+            const double d = std::abs(a[field][i] - b[field][j]);
+            largest = std::max(largest, std::min(d, 1.0 - d)); // periodic unit box
+        }
+    }
+    EXPECT_LT(largest, 1e-13);
+}
+
+// On one thread: cells go to threads dynamically, so with two a thread may meet its first
+// large cell late and grow its buffer then, once; one thread makes the sizing deterministic.
+TEST(StepLoop, AllocatesNothingOnceSized) {
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    Simulation simulation = random_box(0.2);
+    for (int step = 0; step < 10; ++step) // sizes every buffer, rebuilds included
+        simulation.step(simulation.next_timestep().dt);
+    const long builds_before = simulation.neighbour_list_builds();
+    const long before = allocations.load();
+    for (int step = 0; step < 20; ++step)
+        simulation.step(0.5 * simulation.next_timestep().dt);
+    EXPECT_EQ(allocations.load() - before, 0);
+    EXPECT_GT(simulation.neighbour_list_builds(), builds_before); // rebuilds were among them
+    omp_set_num_threads(threads);
+}
+
+} // namespace
+} // namespace remora
