@@ -144,8 +144,10 @@ bool is_preset_point(const json& value);
 
 // Named groups of scheme settings, as JSON pointers into the scene. "paper" is the study's
 // (the scenes' own values); "reference" the highest fidelity that speed_vs_error measures
-// against; "fast" the cheapest whose drag stays within the seed-to-seed scatter of the
-// reference (results/speed_vs_error.md, which shows how they were chosen).
+// against; "fast" the cheapest single change whose Mach 1 drag stayed within the reference's
+// seed-to-seed scatter (Courant 0.6: 0.5% from the reference at 1.44x the paper settings'
+// speed; the h tolerance and the skin changed the cost by under 1%), and whose Sod errors
+// matched the paper settings' (results/speed_vs_error.md).
 const std::map<std::string, json, std::less<>>& named_settings() {
     static const std::map<std::string, json, std::less<>> table = {
         {"paper", json::object()},
@@ -153,7 +155,7 @@ const std::map<std::string, json, std::less<>>& named_settings() {
          {{"/integrator/courant", 0.15},
           {"/sph/h_tolerance", 1e-8},
           {"/gravity/type", "periodic"}}},
-        {"fast", {{"/integrator/courant", 0.45}, {"/sph/h_tolerance", 1e-4}}}};
+        {"fast", {{"/integrator/courant", 0.6}}}};
     return table;
 }
 

@@ -22,8 +22,7 @@ import numpy as np  # noqa: E402
 
 import study  # noqa: E402
 
-SOD_CELLS = {3.0517578125e-05: 8, 9.04224537037037e-06: 12, 2.6791838134430727e-06: 18,
-             1.1302806712962963e-06: 24}
+SOD_CELLS = {9.04224537037037e-06: 12, 2.6791838134430727e-06: 18, 1.1302806712962963e-06: 24}
 
 
 def g(value, digits=3):
@@ -108,6 +107,12 @@ def cost_section(database):
         rows.append([table_name, study.REGIMES[mach], f"{k_wall:.2f} ± {k_wall_error:.2f}",
                      f"{k_steps:.2f}"])
     lines.append(table(["table", "Mach", "k (wall ∝ N^k)", "steps ∝ N^k"], rows))
+    step_exponents = [float(row[3]) for row in rows]
+    lines.append(f"\nThe step count grows as N^{min(step_exponents):.2f} to "
+                 f"N^{max(step_exponents):.2f}, not N^(1/3): the medium's h shrinks with N, but "
+                 "the clump's h sits at the floor h_min in every run, so wherever the clump's "
+                 "particles set the global step it does not shrink with the medium. The cost per "
+                 "step is linear in N, so the wall time grows as about N^(1 + that).\n")
     return "\n".join(lines)
 
 
@@ -118,6 +123,13 @@ def label_axes(axes, error_label, title):
     axes.set_ylabel(error_label)
     axes.set_title(title)
     axes.legend(fontsize=6)
+
+
+def seed_error(group, reference, seed):
+    """|R_eff - R_eff of the reference| / R_eff of the reference for one seed of a group."""
+    run = next(run for run in group if run.coordinates["seed"] == seed)
+    expected = reference[seed].drag["r_eff"]
+    return abs(run.drag["r_eff"] - expected) / expected
 
 
 def drag_section(database, figure_axes):
@@ -137,8 +149,7 @@ def drag_section(database, figure_axes):
              "seeds; speed-up is the paper settings' mean wall time over the setting's.\n"]
     rows, points = [], []
     for key, group in by_settings.items():
-        errors = [abs(run.drag["r_eff"] - reference[run.coordinates["seed"]].drag["r_eff"]) /
-                  reference[run.coordinates["seed"]].drag["r_eff"] for run in group]
+        errors = [seed_error(group, reference, run.coordinates["seed"]) for run in group]
         wall = float(np.mean([run.wall_time_s for run in group]))
         label = settings_label(group[0].coordinates["settings"])
         error = float(np.mean(errors))
@@ -149,6 +160,13 @@ def drag_section(database, figure_axes):
     rows.sort(key=lambda row: float(row[4]))
     lines.append(table(["settings", "seeds", "R_eff (Mpc)", "error vs reference", "wall (s)",
                         "speed-up vs paper", "µs per update"], rows))
+    lines.append("\nSettings run at seed 1 only are compared with the reference's seed 1, where the "
+                 "paper settings differ from the reference by "
+                 f"{100 * seed_error(by_settings[settings_key('paper')], reference, 1):.2f}%; "
+                 "at seeds 2 and 3 the paper settings differ by "
+                 f"{100 * seed_error(by_settings[settings_key('paper')], reference, 2):.2f}% and "
+                 f"{100 * seed_error(by_settings[settings_key('paper')], reference, 3):.2f}%, so "
+                 "one seed understates what a setting may move.\n")
     relative_scatter = ref_scatter / ref_mean
     below = sorted([p for p in points if p[2] < relative_scatter and p[0] != "reference"],
                    key=lambda p: p[1])
@@ -157,8 +175,11 @@ def drag_section(database, figure_axes):
                      f"({100 * relative_scatter:.1f}%): **{below[0][0]}**, {g(below[0][1])} s "
                      f"({paper_wall / below[0][1]:.2f}× the paper settings' speed).\n")
     for label, wall, error in points:
-        figure_axes.scatter(wall, max(error, 1e-6), s=18)
-        figure_axes.annotate(label, (wall, max(error, 1e-6)), fontsize=6)
+        if label == "reference":  # its own error is zero by definition: marked by its cost
+            figure_axes.axvline(wall, color="black", linestyle=":", label="reference's cost")
+            continue
+        figure_axes.scatter(wall, error, s=18)
+        figure_axes.annotate(label, (wall, error), fontsize=6)
     figure_axes.axhline(relative_scatter, color="grey", linestyle="--", label="seed scatter")
     label_axes(figure_axes, "|ΔR_eff| / R_eff (reference)", "Mach 1 drag cell")
     return "\n".join(lines)
@@ -177,7 +198,7 @@ def sod_section(database, figure_axes):
                      g(run.wall_time_s), g(per_update_us(run))])
         series.setdefault(label, []).append((run.wall_time_s, errors["l1_density"]))
     lines = ["## Sod: L1 errors against the exact solution at t = 0.2\n",
-             "solver/scenes/sod.json (N_SPH = 100, Courant 0.3) at 8, 12, 18 and 24 dense-lattice "
+             "solver/scenes/sod.json (N_SPH = 100, Courant 0.3) at 12, 18 and 24 dense-lattice "
              "cells across the tube; 24 cells is 62 208 particles, the size of the SWIFT "
              "comparison in issue 7 (22 s on one thread).\n"]
     lines.append(table(["settings", "cells", "particles", "steps", "L1 ρ", "L1 v", "L1 P",
@@ -186,8 +207,20 @@ def sod_section(database, figure_axes):
         values.sort()
         figure_axes.plot([v[0] for v in values], [v[1] for v in values], marker="o",
                          markersize=3, label=label)
-    label_axes(figure_axes, "L1 density error", "Sod tube, 8–24 cells across")
+    label_axes(figure_axes, "L1 density error", "Sod tube, 12–24 cells across")
     return "\n".join(lines)
+
+
+def failures_section(database):
+    rows = database.connection.execute(
+        "SELECT cj.campaign, cj.coordinates_json, j.error_text FROM jobs j JOIN campaign_jobs cj "
+        "ON cj.job_id = j.id WHERE j.status = 'failed' ORDER BY cj.campaign, j.id").fetchall()
+    if not rows:
+        return "## Failed jobs\n\nNone.\n"
+    return "## Failed jobs\n\n" + table(
+        ["campaign", "point", "error"],
+        [[campaign, coordinates, (error or "").strip().splitlines()[0]]
+         for campaign, coordinates, error in rows])
 
 
 def main():
@@ -208,6 +241,7 @@ def main():
                 "thread, two jobs at a time on the project's 2-core machine.\n",
                 cost_section(database), drag_section(database, drag_axes),
                 sod_section(database, sod_axes),
+                failures_section(database),
                 "![speed against error](figures/speed_vs_error.png)\n"]
     figure.tight_layout()
     figure.savefig(figures / "speed_vs_error.png", dpi=130)

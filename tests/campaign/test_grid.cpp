@@ -248,7 +248,7 @@ TEST(Expand, SettingsPresetAppliesNamedGroupsAndPointerObjects) {
     EXPECT_EQ(points[1].scene["/integrator/courant"_json_pointer], 0.15);
     EXPECT_EQ(points[1].scene["/sph/h_tolerance"_json_pointer], 1e-8);
     EXPECT_EQ(points[1].scene["/gravity/type"_json_pointer], "periodic");
-    EXPECT_NE(points[2].scene, resolved_drag_scene());
+    EXPECT_EQ(points[2].scene["/integrator/courant"_json_pointer], 0.6);
     EXPECT_EQ(points[2].scene["/gravity/type"_json_pointer], "clump");
     EXPECT_EQ(points[3].scene["/sph/neighbours"_json_pointer], 40);
     const std::string message = invalid_argument_message([] {

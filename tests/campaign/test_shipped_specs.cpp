@@ -40,8 +40,8 @@ TEST(ShippedSpecs, EachExpandsIntoItsGrid) {
                                                       {"symmetrisation_free", 12},
                                                       {"clump_profile", 6},
                                                       {"scheme_choices", 4},
-                                                      {"speed_drag", 19},
-                                                      {"speed_sod", 32},
+                                                      {"speed_drag", 18},
+                                                      {"speed_sod", 21},
                                                       {"smoke", 4}};
     for (const auto& entry : fs::directory_iterator(REMORA_CAMPAIGN_SPECS_DIR)) {
         if (entry.path().extension() != ".json") continue;
