@@ -15,18 +15,19 @@ namespace {
 std::atomic<long> allocations{0};
 }
 
-// Every allocation of this test executable is counted; nothing else changes.
+// Every allocation of this test executable is counted; nothing else changes. Not under
+// AddressSanitizer, which replaces operator new itself (and reports a mismatch when code
+// allocates through one and frees through the other).
+#ifndef __SANITIZE_ADDRESS__
+#define REMORA_COUNTS_ALLOCATIONS
 void* operator new(std::size_t size) {
     allocations.fetch_add(1, std::memory_order_relaxed);
     if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
     throw std::bad_alloc();
 }
-void operator delete(void* memory) noexcept {
-    std::free(memory);
-}
-void operator delete(void* memory, std::size_t) noexcept {
-    std::free(memory);
-}
+void operator delete(void* memory) noexcept { std::free(memory); }
+void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
+#endif
 
 namespace remora {
 namespace {
@@ -75,6 +76,9 @@ TEST(StepLoop, ReusedListsMatchACellSearchEveryStep) {
 // On one thread: cells go to threads dynamically, so with two a thread may meet its first
 // large cell late and grow its buffer then, once; one thread makes the sizing deterministic.
 TEST(StepLoop, AllocatesNothingOnceSized) {
+#ifndef REMORA_COUNTS_ALLOCATIONS
+    GTEST_SKIP() << "AddressSanitizer build: operator new is the sanitizer's, not counted here";
+#endif
     const int threads = omp_get_max_threads();
     omp_set_num_threads(1);
     Simulation simulation = random_box(0.2);
