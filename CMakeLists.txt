@@ -15,6 +15,7 @@ option(REMORA_WERROR "Treat compiler warnings as errors" OFF)
 # machine's full vector width (results/bench.md). Turn off for a cluster of mixed CPUs.
 option(REMORA_NATIVE "Tune for the building machine (-march=native)" ON)
 option(REMORA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(REMORA_FUZZ "Build the libFuzzer targets in fuzz/ (Clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 raises a false -Wrestrict inside libstdc++'s std::string at -O2 and above
@@ -44,6 +45,17 @@ if(REMORA_SANITIZE)
   add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
+# The fuzz build instruments everything for libFuzzer's coverage and for ASan and UBSan.
+if(REMORA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "REMORA_FUZZ needs Clang (CMAKE_CXX_COMPILER=clang++)")
+  endif()
+  set(fuzz_sanitizers -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_compile_options(${fuzz_sanitizers})
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -67,3 +79,6 @@ add_subdirectory(campaign)
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(bench)
+if(REMORA_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -18,8 +18,8 @@ DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libhdf5-dev libfftw3-dev lib
 	nlohmann-json3-dev libsqlite3-dev libgtest-dev libbenchmark-dev libvalijson-dev \
 	libcli11-dev python3-h5py python3-numpy python3-matplotlib
 
-.PHONY: all deps configure build test bench vectorisation speed reproduce campaigns figures \
-	report clean
+.PHONY: all deps configure build test bench vectorisation speed fuzz reproduce campaigns \
+	figures report clean
 
 all: build
 
@@ -51,6 +51,27 @@ endif
 
 bench: build
 	OMP_PROC_BIND=close $(BUILD_DIR)/bench/hydro_bench --benchmark_counters_tabular=true
+
+# libFuzzer (fuzz/README.md): each target replays the committed seed corpus plus the shipped
+# scenes, specs and fixtures, then fuzzes for FUZZ_SECONDS (0: replay only), or, with
+# FUZZ_RUNS=N, for N inputs from a fixed seed, the same every time (what CI runs). Clang builds
+# into build-fuzz/, where new inputs and crashes go.
+FUZZ_SECONDS ?= 60
+FUZZ_BUILD := build-fuzz
+FUZZ_LENGTH = $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS) -seed=1,$(if $(filter 0,$(FUZZ_SECONDS)),\
+	-runs=0,-max_total_time=$(FUZZ_SECONDS)))
+FUZZ_OPTIONS = -timeout=20 -rss_limit_mb=4096 -artifact_prefix=$(FUZZ_BUILD)/crashes/ \
+	$(FUZZ_LENGTH)
+fuzz: DEBIAN_PACKAGES += clang libclang-rt-14-dev libomp-dev
+fuzz: deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+		-DREMORA_FUZZ=ON -DREMORA_NATIVE=OFF
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target scene_fuzzer campaign_spec_fuzzer
+	mkdir -p $(FUZZ_BUILD)/crashes $(FUZZ_BUILD)/corpus/scene $(FUZZ_BUILD)/corpus/campaign
+	$(FUZZ_BUILD)/fuzz/scene_fuzzer $(FUZZ_OPTIONS) $(FUZZ_BUILD)/corpus/scene fuzz/corpus/scene \
+		solver/scenes tests/fixtures
+	$(FUZZ_BUILD)/fuzz/campaign_spec_fuzzer $(FUZZ_OPTIONS) $(FUZZ_BUILD)/corpus/campaign \
+		fuzz/corpus/campaign campaign/specs tests/fixtures/campaigns
 
 # GCC's report of which loops of the step's hot files vectorised.
 vectorisation: build

@@ -43,7 +43,15 @@ CampaignSpec load_campaign(const fs::path& file) {
     nlohmann::json base = nlohmann::json(load_scene(base_file));
     if (document.contains("overrides"))
         for (const auto& [pointer, value] : document.at("overrides").items()) {
-            const nlohmann::json::json_pointer where(pointer);
+            // Found by fuzz/campaign_spec_fuzzer: a key that is not a JSON pointer (no leading
+            // '/', or a '~' not followed by 0 or 1) threw past every error handler.
+            nlohmann::json::json_pointer where;
+            try {
+                where = nlohmann::json::json_pointer(pointer);
+            } catch (const nlohmann::json::parse_error& error) {
+                throw SpecError(file.string() + ": at /overrides: \"" + pointer +
+                                "\" is not a JSON pointer (" + error.what() + ")");
+            }
             if (!base.contains(where))
                 throw SpecError(file.string() + ": at /overrides: " + pointer +
                                 " is not a field of the scene");

@@ -239,6 +239,13 @@ TEST_F(CampaignCommand, BadSpecsExitTwoNamingTheField) {
     const Outcome field = run(options() + " run '" + (fixtures / "bad_field.json").string() + "'");
     EXPECT_EQ(field.exit_code, 2);
     EXPECT_NE(field.output.find("/jobs"), std::string::npos) << field.output;
+    // Found by fuzz/campaign_spec_fuzzer: an override key that is not a JSON pointer.
+    const Outcome pointer =
+        run(options() + " run '" + (fixtures / "bad_override.json").string() + "'");
+    EXPECT_EQ(pointer.exit_code, 2);
+    EXPECT_NE(pointer.output.find("at /overrides: \"integrator/t_end\" is not a JSON pointer"),
+              std::string::npos)
+        << pointer.output;
     EXPECT_FALSE(fs::exists(database));
 }
 

@@ -90,6 +90,8 @@ const std::vector<BadScene> bad_scenes = {
     {"unknown_top_level_key", {"at /: ", "'colour'"}},
     {"misspelt_neighbours", {"at /sph: ", "'neighbors'"}},
     {"trailing_comma", {"malformed JSON", "line 5"}},
+    // Found by fuzz/scene_fuzzer: the parser reports this as out_of_range, not a parse error.
+    {"number_overflow", {"malformed JSON", "number overflow"}},
     {"region_pressure_and_internal_energy",
      {"at /initial_conditions/regions/0: ", "exactly one child schema"}},
     {"region_without_pressure_or_energy",

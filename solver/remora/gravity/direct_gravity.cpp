@@ -21,7 +21,11 @@ void check(const Particles& particles, const std::vector<std::uint32_t>& members
 template <class Law>
 void add_pair_sums(Particles& particles, const Box& box, const std::vector<std::uint32_t>& members,
                    double gravitational_constant, const Law& law) {
-    const auto [x, y, z, mass, ax, ay, az] = GravityArrays::of(particles);
+    // Named pointers, not a structured binding: Clang 14 cannot capture a binding in an
+    // OpenMP region (the fuzz build, make fuzz).
+    const GravityArrays arrays = GravityArrays::of(particles);
+    const double *x = arrays.x, *y = arrays.y, *z = arrays.z, *mass = arrays.mass;
+    double *ax = arrays.ax, *ay = arrays.ay, *az = arrays.az;
     const auto count = static_cast<std::ptrdiff_t>(members.size());
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t a = 0; a < count; ++a) {

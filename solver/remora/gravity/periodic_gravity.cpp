@@ -245,7 +245,11 @@ double PeriodicGravity::short_range_factor(double r) const {
 
 void PeriodicGravity::add_short_range(Particles& particles) {
     grid_.build(particles, box_, cutoff_);
-    const auto [x, y, z, mass, ax, ay, az] = GravityArrays::of(particles);
+    // Named pointers, not a structured binding: Clang 14 cannot capture a binding in an
+    // OpenMP region (the fuzz build, make fuzz).
+    const GravityArrays arrays = GravityArrays::of(particles);
+    const double *x = arrays.x, *y = arrays.y, *z = arrays.z, *mass = arrays.mass;
+    double *ax = arrays.ax, *ay = arrays.ay, *az = arrays.az;
     const double cutoff_squared = cutoff_ * cutoff_;
     const auto count = static_cast<std::ptrdiff_t>(particles.size());
 #pragma omp parallel for schedule(dynamic, 64)

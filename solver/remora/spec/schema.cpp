@@ -75,10 +75,16 @@ nlohmann::json read_json_file(const std::filesystem::path& file, const std::stri
     if (!stream) throw SpecError(file.string() + ": cannot open the " + what + " file");
     std::ostringstream text;
     text << stream.rdbuf();
+    return parse_json_text(text.str(), file.string());
+}
+
+nlohmann::json parse_json_text(std::string_view text, const std::string& source) {
     try {
-        return nlohmann::json::parse(text.str());
-    } catch (const nlohmann::json::parse_error& error) {
-        throw SpecError(file.string() + ": malformed JSON: " + error.what());
+        return nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& error) {
+        // A syntax error, or a number beyond double's range (out_of_range.406, found by
+        // fuzz/scene_fuzzer), which the parser reports as another kind of exception.
+        throw SpecError(source + ": malformed JSON: " + error.what());
     }
 }
 

@@ -32,6 +32,10 @@ public:
 // Throws SpecError for a file that cannot be read or is not JSON.
 nlohmann::json read_json_file(const std::filesystem::path& file, const std::string& what);
 
+// Parses JSON text; throws SpecError naming source when it is not JSON or holds a number
+// beyond the range of a double.
+nlohmann::json parse_json_text(std::string_view text, const std::string& source);
+
 // Throws SpecError naming the source and the first violations when the document is invalid.
 void require_valid(const nlohmann::json& document, std::string_view schema_name,
                    const std::string& source);
