@@ -54,13 +54,12 @@ void check_particles(const Particles& particles, long step) {
     const auto& ids = particles.ids();
     auto check = [&](Field field) {
         const auto& values = particles[field];
+        const std::string_view name = field_name(field);
+        const bool must_be_positive = field == Field::density || field == Field::smoothing_length;
         for (std::size_t i = 0; i < values.size(); ++i) {
             const double value = values[i];
-            const std::string_view name = field_name(field);
             if (!std::isfinite(value))
                 throw NumericalError(ids[i], step, std::string(name), "is " + value_text(value));
-            const bool must_be_positive =
-                field == Field::density || field == Field::smoothing_length;
             if (must_be_positive && value <= 0.0)
                 throw NumericalError(ids[i], step, std::string(name),
                                      "is not positive (" + value_text(value) + ")");
