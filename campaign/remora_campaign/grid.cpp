@@ -146,8 +146,8 @@ bool is_preset_point(const json& value);
 // (the scenes' own values); "reference" the highest fidelity that speed_vs_error measures
 // against; "fast" the cheapest single change whose Mach 1 drag stayed within the reference's
 // seed-to-seed scatter (Courant 0.6: within 0.2% of the paper settings on each of three
-// seeds, 2.7% from the reference on average against an 11% scatter, at 1.41x their
-// speed; the h tolerance changed the cost by under 2%, a skin of 0.4 by 4%), and whose Sod errors
+// seeds, 2.7% from the reference on average against an 11% scatter, at 1.41x their speed;
+// the h tolerance changed the cost by under 2%, a skin of 0.4 by 4%), and whose Sod errors
 // matched the paper settings' (results/speed_vs_error.md).
 const std::map<std::string, json, std::less<>>& named_settings() {
     static const std::map<std::string, json, std::less<>> table = {
