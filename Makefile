@@ -18,7 +18,7 @@ DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libhdf5-dev libfftw3-dev lib
 	nlohmann-json3-dev libsqlite3-dev libgtest-dev libbenchmark-dev libvalijson-dev \
 	libcli11-dev python3-h5py python3-numpy python3-matplotlib
 
-.PHONY: all deps configure build test bench vectorisation speed fuzz reproduce campaigns \
+.PHONY: all deps configure build test bench vectorisation speed time-steps fuzz reproduce campaigns \
 	figures report clean
 
 all: build
@@ -131,6 +131,17 @@ speed: build
 	$(CAMPAIGN) --db $(SPEED_DATABASE) run speed_sod.json --quiet
 	$(PYTHON) results/scripts/speed_vs_error.py --db $(SPEED_DATABASE) \
 		--out results/speed_vs_error.md --figures results/figures
+
+# Individual against global time steps (issue 7): the Table 2 x1 cells, the Sedov blast and
+# the Sod tube, one job at a time, into results/time_steps/; results/time_steps.md from it.
+TIME_STEPS_DATABASE := results/time_steps/remora.sqlite
+time-steps: build
+	mkdir -p results/time_steps
+	$(CAMPAIGN) --db $(TIME_STEPS_DATABASE) run time_steps.json --quiet
+	$(CAMPAIGN) --db $(TIME_STEPS_DATABASE) run time_steps_sedov.json --quiet
+	$(CAMPAIGN) --db $(TIME_STEPS_DATABASE) run time_steps_sod.json --quiet
+	$(PYTHON) results/scripts/time_steps_report.py --db $(TIME_STEPS_DATABASE) \
+		--out results/time_steps.md
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 import study
+from study import g, table
 
 COLUMNS = [("r_eff", "r_eff_mpc", "R_eff (Mpc)"), ("r_eff_over_h_clump", "r_eff_over_h_clump",
                                                    "R/h_clump"),
@@ -20,20 +21,8 @@ COLUMNS = [("r_eff", "r_eff_mpc", "R_eff (Mpc)"), ("r_eff_over_h_clump", "r_eff_
            ("r_eff_over_h_ij", "r_eff_over_h_ij", "R/h_ij")]
 
 
-def g(value, digits=3):
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return "—"
-    return f"{value:.{digits}g}"
-
-
 def pm(mean, scatter, digits=3):
     return g(mean, digits) if math.isnan(scatter) else f"{g(mean, digits)} ± {g(scatter, 2)}"
-
-
-def table(header, rows):
-    lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
-    lines += ["| " + " | ".join(str(cell) for cell in row) + " |" for row in rows]
-    return "\n".join(lines) + "\n"
 
 
 class Report:

@@ -10,7 +10,6 @@ against the exact Riemann solution). Every number is computed here from the runs
 """
 import argparse
 import json
-import math
 from datetime import datetime
 from pathlib import Path
 
@@ -21,20 +20,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import study  # noqa: E402
+from study import g, table  # noqa: E402
 
 SOD_CELLS = {9.04224537037037e-06: 12, 2.6791838134430727e-06: 18, 1.1302806712962963e-06: 24}
-
-
-def g(value, digits=3):
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return "—"
-    return f"{value:.{digits}g}"
-
-
-def table(header, rows):
-    lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
-    lines += ["| " + " | ".join(str(cell) for cell in row) + " |" for row in rows]
-    return "\n".join(lines) + "\n"
 
 
 def settings_label(value):

@@ -45,6 +45,20 @@ class Run:
         return self.directory / self.result["snapshots"][index]
 
 
+def g(value, digits=3):
+    """A number for a Markdown table, to `digits` significant figures; a dash for none."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "—"
+    return f"{value:.{digits}g}"
+
+
+def table(header, rows):
+    """A Markdown table."""
+    lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
+    lines += ["| " + " | ".join(str(cell) for cell in row) + " |" for row in rows]
+    return "\n".join(lines) + "\n"
+
+
 def mean_and_scatter(values):
     """The mean and the sample standard deviation (NaN for fewer than two values)."""
     scatter = float(np.std(values, ddof=1)) if len(values) > 1 else math.nan

@@ -10,14 +10,16 @@ namespace remora {
 namespace {
 
 // rho_i = sum_j m_j W̄(r_ij), self included, over the list's recorded distances.
-template <class Form> void sum_density(Particles& particles, const NeighbourList& neighbours) {
+template <class Form>
+void sum_density(Particles& particles, const NeighbourList& neighbours, const ActiveSet& active) {
     const double* mass = particles.data(Field::mass);
     const double* h = particles.data(Field::smoothing_length);
     double* density = particles.data(Field::density);
     double* neighbour_count = particles.data(Field::neighbour_count);
-    const std::size_t count = particles.size();
+    const std::size_t count = active.size();
 #pragma omp parallel for schedule(dynamic, 256)
-    for (std::size_t i = 0; i < count; ++i) {
+    for (std::size_t n = 0; n < count; ++n) {
+        const std::size_t i = active[n];
         double sum = mass[i] * Form::kernel(0.0, h[i], h[i]);
         double within_support = 0.0;
         for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k) {
@@ -32,16 +34,19 @@ template <class Form> void sum_density(Particles& particles, const NeighbourList
 
 // The gather form, rho_i = sum_j m_j W(r_ij, h_i), the default: one h per particle, so the
 // kernel's normalisation leaves the loop and the rest vectorises.
-template <> void sum_density<GatherKernel>(Particles& particles, const NeighbourList& neighbours) {
+template <>
+void sum_density<GatherKernel>(Particles& particles, const NeighbourList& neighbours,
+                               const ActiveSet& active) {
     const double* __restrict mass = particles.data(Field::mass);
     const double* __restrict h = particles.data(Field::smoothing_length);
     double* __restrict density = particles.data(Field::density);
     double* __restrict neighbour_count = particles.data(Field::neighbour_count);
     const double* __restrict distance = neighbours.distances.data();
     const std::uint32_t* __restrict index = neighbours.indices.data();
-    const std::size_t count = particles.size();
+    const std::size_t count = active.size();
 #pragma omp parallel for schedule(dynamic, 256)
-    for (std::size_t i = 0; i < count; ++i) {
+    for (std::size_t n = 0; n < count; ++n) {
+        const std::size_t i = active[n];
         const double inverse_h = 1.0 / h[i];
         double sum = mass[i] * kernel::shape(0.0), within_support = 0.0;
 #pragma omp simd reduction(+ : sum, within_support)
@@ -57,16 +62,19 @@ template <> void sum_density<GatherKernel>(Particles& particles, const Neighbour
 
 } // namespace
 
-void compute_density(Particles& particles, const NeighbourList& neighbours, const SphConfig& sph) {
+void compute_density(Particles& particles, const NeighbourList& neighbours, const SphConfig& sph,
+                     const ActiveSet& active) {
     if (sph.density_form == DensityForm::gather) {
-        sum_density<GatherKernel>(particles, neighbours);
+        sum_density<GatherKernel>(particles, neighbours, active);
         return;
     }
-    with_symmetrisation(sph.symmetrisation,
-                        [&](auto policy) { sum_density<decltype(policy)>(particles, neighbours); });
+    with_symmetrisation(sph.symmetrisation, [&](auto policy) {
+        sum_density<decltype(policy)>(particles, neighbours, active);
+    });
 }
 
-void compute_balsara_factor(Particles& particles, const Box& box, const NeighbourList& neighbours) {
+void compute_balsara_factor(Particles& particles, const Box& box, const NeighbourList& neighbours,
+                            const ActiveSet& active) {
     const double* x = particles.data(Field::position_x);
     const double* y = particles.data(Field::position_y);
     const double* z = particles.data(Field::position_z);
@@ -80,9 +88,10 @@ void compute_balsara_factor(Particles& particles, const Box& box, const Neighbou
     double* divergence = particles.data(Field::velocity_divergence);
     double* curl = particles.data(Field::velocity_curl);
     double* factor = particles.data(Field::balsara_factor);
-    const std::size_t count = particles.size();
+    const std::size_t count = active.size();
 #pragma omp parallel for schedule(dynamic, 256)
-    for (std::size_t i = 0; i < count; ++i) {
+    for (std::size_t n = 0; n < count; ++n) {
+        const std::size_t i = active[n];
         double div = 0.0, curl_x = 0.0, curl_y = 0.0, curl_z = 0.0;
         for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k) {
             const std::uint32_t j = neighbours.indices[k];

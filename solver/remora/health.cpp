@@ -50,13 +50,18 @@ NumericalError::NumericalError(std::uint64_t particle_id_, long step_, const std
     : std::runtime_error(describe(particle_id_, step_, quantity_, problem)),
       particle_id(particle_id_), step(step_), quantity(quantity_) {}
 
-void check_particles(const Particles& particles, long step) {
+namespace {
+
+// index_of(n) for n < count: the particles to check.
+template <class IndexOf>
+void check_indices(const Particles& particles, long step, std::size_t count, IndexOf index_of) {
     const auto& ids = particles.ids();
     auto check = [&](Field field) {
         const auto& values = particles[field];
         const std::string_view name = field_name(field);
         const bool must_be_positive = field == Field::density || field == Field::smoothing_length;
-        for (std::size_t i = 0; i < values.size(); ++i) {
+        for (std::size_t n = 0; n < count; ++n) {
+            const std::size_t i = index_of(n);
             const double value = values[i];
             if (!std::isfinite(value))
                 throw NumericalError(ids[i], step, std::string(name), "is " + value_text(value));
@@ -76,6 +81,16 @@ void check_particles(const Particles& particles, long step) {
             const auto field = static_cast<Field>(f);
             if (particles.has(field) && sums_over_pairs(field) == pair_sums) check(field);
         }
+}
+
+} // namespace
+
+void check_particles(const Particles& particles, long step) {
+    check_indices(particles, step, particles.size(), [](std::size_t n) { return n; });
+}
+
+void check_particles(const Particles& particles, long step, const ActiveSet& active) {
+    check_indices(particles, step, active.size(), [&](std::size_t n) { return active[n]; });
 }
 
 } // namespace remora

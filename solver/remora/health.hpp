@@ -2,6 +2,7 @@
 // Numerical trouble stops a run: a NaN or Inf, a negative density or internal energy, a time
 // step below its floor, or an h iteration that fails. The error names the particle id, the
 // step and the quantity, and the solver exits with code 3 without writing a result.
+#include "remora/active_set.hpp"
 #include "remora/particles.hpp"
 
 #include <cstdint>
@@ -24,5 +25,8 @@ public:
 // particles' own state before the pair sums (accelerations, du/dt, ...) that a bad value
 // spreads to.
 void check_particles(const Particles& particles, long step);
+// The same for the active particles only: with individual steps the others keep the state of
+// their last step's end, checked then (every particle is active at a block's end).
+void check_particles(const Particles& particles, long step, const ActiveSet& active);
 
 } // namespace remora

@@ -42,13 +42,16 @@ HydroSide side_of(const HydroArrays& a, std::size_t k) {
 }
 
 // Each particle gathers what its neighbours exert on it: no two threads write one particle.
-// The one-sided form gives the same bits as the symmetric one, so momentum still balances.
+// The one-sided form gives the same bits as the symmetric one, so momentum balances exactly
+// when both particles of a pair are active.
 template <class Symmetrisation>
-std::uint64_t accumulate(const HydroArrays& a, std::size_t count, const Box& box,
+std::uint64_t accumulate(const HydroArrays& a, const ActiveSet& active, const Box& box,
                          const NeighbourList& neighbours, const ViscosityParameters& viscosity) {
     std::uint64_t interactions = 0;
+    const std::size_t count = active.size();
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : interactions)
-    for (std::size_t i = 0; i < count; ++i) {
+    for (std::size_t n = 0; n < count; ++n) {
+        const std::size_t i = active[n];
         const HydroSide self = side_of(a, i);
         double ax = 0.0, ay = 0.0, az = 0.0, du = 0.0, max_mu = 0.0;
         for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k) {
@@ -81,12 +84,13 @@ std::uint64_t accumulate(const HydroArrays& a, std::size_t count, const Box& box
 } // namespace
 
 std::uint64_t compute_hydro_forces(Particles& particles, const Box& box,
-                                   const NeighbourList& neighbours, const Scene& scene) {
+                                   const NeighbourList& neighbours, const Scene& scene,
+                                   const ActiveSet& active) {
     const HydroArrays arrays = arrays_of(particles);
     const ViscosityParameters viscosity{scene.viscosity.alpha, scene.viscosity.beta,
                                         scene.viscosity.eta2};
     return with_symmetrisation(scene.sph.symmetrisation, [&](auto policy) {
-        return accumulate<decltype(policy)>(arrays, particles.size(), box, neighbours, viscosity);
+        return accumulate<decltype(policy)>(arrays, active, box, neighbours, viscosity);
     });
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The thin driver over the pair interaction of hydro_forces_kern.hpp: fills acceleration,
 // internal_energy_rate and max_viscous_mu from density, pressure and sound speed.
+#include "remora/active_set.hpp"
 #include "remora/box.hpp"
 #include "remora/neighbours.hpp"
 #include "remora/particles.hpp"
@@ -10,8 +11,9 @@
 
 namespace remora {
 
-// Returns the number of pair interactions evaluated.
+// Fills the active particles. Returns the number of pair interactions evaluated.
 std::uint64_t compute_hydro_forces(Particles& particles, const Box& box,
-                                   const NeighbourList& neighbours, const Scene& scene);
+                                   const NeighbourList& neighbours, const Scene& scene,
+                                   const ActiveSet& active);
 
 } // namespace remora

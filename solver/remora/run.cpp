@@ -69,10 +69,12 @@ bool finished(const Scene& scene, const Simulation& simulation) {
     return integrator.t_end && simulation.time() >= *integrator.t_end * (1.0 - time_slack);
 }
 
-double choose_dt(const Scene& scene, const Simulation& simulation,
-                 const SnapshotSchedule& snapshots) {
+// The next block: one global step, or with individual steps the span of the longest (both
+// clipped to land on the next snapshot and on t_end).
+double choose_block(const Scene& scene, const Simulation& simulation,
+                    const SnapshotSchedule& snapshots) {
     const TimestepLimit limit = simulation.next_timestep();
-    double dt = limit.dt;
+    double dt = simulation.longest_block(limit);
     const double time = simulation.time();
     dt = std::min(dt, snapshots.next_after(time) - time);
     if (scene.integrator.t_end) dt = std::min(dt, *scene.integrator.t_end - time);
@@ -130,9 +132,10 @@ void integrate(Simulation& simulation, const StepCallback& after_step) {
     const Scene& scene = simulation.scene();
     const SnapshotSchedule snapshots(scene.output.snapshot_times);
     while (!finished(scene, simulation)) {
-        const double dt = choose_dt(scene, simulation, snapshots);
+        if (simulation.synchronised())
+            simulation.start_block(choose_block(scene, simulation, snapshots));
         const double previous = simulation.time();
-        simulation.step(dt);
+        const double dt = simulation.advance();
         if (after_step) after_step(simulation, dt, snapshots.due(previous, simulation.time()));
     }
 }

@@ -6,7 +6,10 @@
 #include "remora/hydro_forces.hpp"
 #include "remora/smoothing_length.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 namespace remora {
 
@@ -20,15 +23,23 @@ std::vector<Field> fields_for(const Scene& scene) {
     return fields;
 }
 
+namespace {
+
+int deepest_bin(const IntegratorConfig& integrator) {
+    return integrator.time_stepping == TimeStepping::individual ? integrator.max_bin : 0;
+}
+
+} // namespace
+
 Simulation::Simulation(const Scene& scene, Particles particles)
-    : scene_(scene), particles_(std::move(particles)) {
+    : scene_(scene), particles_(std::move(particles)),
+      bins_(particles_.size(), deepest_bin(scene.integrator), scene.integrator.neighbour_bins) {
     for (const Field field : fields_for(scene_))
         particles_.enable(field);
     if (particles_.has(Field::initial_internal_energy))
         particles_[Field::initial_internal_energy] = particles_[Field::internal_energy];
-    const std::size_t count = particles_.size();
-    for (auto* half : {&half_.vx, &half_.vy, &half_.vz, &half_.u})
-        half->assign(count, 0.0);
+    half_.resize(particles_.size());
+    active_ = ActiveSet::all(particles_.size());
     gravity_ = gravity::GravityModule::create(scene_);
     if (scene_.clump_mode == ClumpMode::constant_velocity)
         if (const auto* drag = std::get_if<DragInitialConditions>(&scene_.initial_conditions))
@@ -36,35 +47,54 @@ Simulation::Simulation(const Scene& scene, Particles particles)
     compute_forces();
 }
 
+bool Simulation::solve_in_list() {
+    return solve_smoothing_lengths_in_list(particles_, scene_.box, scene_.sph, verlet_, active_) &&
+           verlet_.covers(particles_, scene_.box);
+}
+
 void Simulation::find_neighbours() {
-    const Box& box = scene_.box;
-    if (verlet_.built() && solve_smoothing_lengths_in_list(particles_, box, scene_.sph, verlet_) &&
-        verlet_.covers(particles_, box)) {
-        verlet_.select_interacting(particles_, neighbours_);
-        return;
+    // The list kept; else a new one at the present smoothing lengths, on which h is solved as
+    // on the old (h moves little in a step); a cell search for h itself only when a root lies
+    // beyond the new list's reach, and at the start.
+    bool solved = verlet_.built() && solve_in_list();
+    if (!solved && verlet_.built()) {
+        rebuild_list();
+        solved = solve_in_list();
     }
-    solve_smoothing_lengths(particles_, box, scene_.sph, grid_, steps_);
-    // Particles in cell order, so that neighbours sit close in memory; the half-step state
+    if (!solved) {
+        solve_smoothing_lengths(particles_, scene_.box, scene_.sph, grid_, steps_, active_);
+        rebuild_list();
+    }
+    verlet_.select_interacting(particles_, active_, neighbours_);
+}
+
+void Simulation::rebuild_list() {
+    const Box& box = scene_.box;
+    // Particles in cell order, so that neighbours sit close in memory; the integrator's state
     // moves with them.
+    grid_.build(particles_, box, cell_size_per_h * mean_smoothing_length());
     particles_.reorder(grid_.order(), reorder_scratch_);
-    for (auto* half : {&half_.vx, &half_.vy, &half_.vz, &half_.u})
-        reorder_values(grid_.order(), *half, reorder_scratch_.values);
+    half_.reorder(grid_.order(), reorder_scratch_.values);
+    bins_.reorder(grid_.order());
+    active_.select(particles_.size(), [&](std::size_t i) { return bins_.ends_now(i); });
     const double skin = scene_.sph.neighbour_skin;
     grid_.build(particles_, box, cell_size_per_h * (1.0 + skin) * mean_smoothing_length());
     verlet_.build(particles_, box, grid_, skin);
-    verlet_.select_interacting(particles_, neighbours_);
 }
 
 void Simulation::compute_forces() {
     find_neighbours();
     if (scene_.collisionless_clump) remove_cross_phase_pairs(particles_, neighbours_);
-    compute_density(particles_, neighbours_, scene_.sph);
+    compute_density(particles_, neighbours_, scene_.sph, active_);
+    // All particles: those in mid-step have predicted energies.
     apply_equation_of_state(particles_, scene_.eos);
-    if (scene_.viscosity.balsara) compute_balsara_factor(particles_, scene_.box, neighbours_);
-    pair_interactions_ += compute_hydro_forces(particles_, scene_.box, neighbours_, scene_);
-    if (gravity_) gravity_->add_accelerations(particles_);
-    particle_updates_ += particles_.size();
-    check_particles(particles_, steps_);
+    if (scene_.viscosity.balsara)
+        compute_balsara_factor(particles_, scene_.box, neighbours_, active_);
+    pair_interactions_ +=
+        compute_hydro_forces(particles_, scene_.box, neighbours_, scene_, active_);
+    if (gravity_) gravity_->add_accelerations(particles_, active_);
+    particle_updates_ += active_.size();
+    check_particles(particles_, steps_, active_);
 }
 
 double Simulation::mean_smoothing_length() const {
@@ -76,62 +106,58 @@ TimestepLimit Simulation::next_timestep() const {
     return compute_timestep(particles_, scene_.integrator, scene_.viscosity);
 }
 
-namespace {
-
-// What a kick reads and writes.
-struct KickFields {
-    double *vx, *vy, *vz, *u;
-    const double *ax, *ay, *az, *du;
-};
-
-KickFields kick_fields(Particles& particles) {
-    return {particles.data(Field::velocity_x),     particles.data(Field::velocity_y),
-            particles.data(Field::velocity_z),     particles.data(Field::internal_energy),
-            particles.data(Field::acceleration_x), particles.data(Field::acceleration_y),
-            particles.data(Field::acceleration_z), particles.data(Field::internal_energy_rate)};
+double Simulation::longest_block(const TimestepLimit& limit) const {
+    // The shortest limit times the largest power of two that stays within the longest: the
+    // particle with the shortest limit then steps at exactly that limit, as a global step
+    // would, and no particle steps shorter than it.
+    int bins = 0;
+    while (bins < bins_.max_bin() && std::ldexp(limit.dt, bins + 1) <= limit.longest)
+        ++bins;
+    return std::ldexp(limit.dt, bins);
 }
 
-} // namespace
+void Simulation::start_block(double dt) {
+    bins_.start_block(dt);
+    block_start_ = time_;
+}
+
+void Simulation::start_steps() {
+    // The particles whose step has ended are the last step's active ones (every particle
+    // before the first step and at a block's start).
+    if (bins_.max_bin() == 0) {
+        for (std::size_t n = 0; n < active_.size(); ++n)
+            bins_.start_step(active_[n], 0);
+    } else {
+        for (const auto& cut :
+             assignment_.assign(bins_, active_, neighbours_, particles_, scene_, steps_))
+            shorten_step(particles_, half_, bins_, scene_.box, cut.particle, cut.former_length);
+    }
+    open_steps(particles_, half_, bins_, active_);
+}
+
+double Simulation::advance() {
+    if (bins_.synchronised()) throw std::logic_error("advance() needs start_block() first");
+    start_steps();
+    const std::int64_t end = bins_.next_end();
+    const double dt = bins_.ticks_to_time(end - bins_.now());
+    drift(particles_, half_, scene_.box, dt);
+    bins_.advance_to(end);
+    time_ = block_start_ + bins_.time_in_block();
+    ++steps_;
+    predict(particles_, half_, bins_);
+    active_.select(particles_.size(), [&](std::size_t i) { return bins_.ends_now(i); });
+    compute_forces();
+    close_steps(particles_, half_, bins_, active_);
+    if (forcing_) forcing_force_ = forcing_->apply(particles_, dt);
+    check_particles(particles_, steps_, active_);
+    return dt;
+}
 
 void Simulation::step(double dt) {
-    const Box& box = scene_.box;
-    const double half_dt = 0.5 * dt;
-    const std::size_t count = particles_.size();
-    double* x = particles_.data(Field::position_x);
-    double* y = particles_.data(Field::position_y);
-    double* z = particles_.data(Field::position_z);
-    const KickFields before = kick_fields(particles_);
-    // Kick to the half step, drift, and predict v and u at the end of the step for the forces.
-#pragma omp parallel for
-    for (std::size_t i = 0; i < count; ++i) {
-        half_.vx[i] = before.vx[i] + half_dt * before.ax[i];
-        half_.vy[i] = before.vy[i] + half_dt * before.ay[i];
-        half_.vz[i] = before.vz[i] + half_dt * before.az[i];
-        half_.u[i] = before.u[i] + half_dt * before.du[i];
-        x[i] = box.wrap(x[i] + dt * half_.vx[i], 0);
-        y[i] = box.wrap(y[i] + dt * half_.vy[i], 1);
-        z[i] = box.wrap(z[i] + dt * half_.vz[i], 2);
-        before.vx[i] = half_.vx[i] + half_dt * before.ax[i];
-        before.vy[i] = half_.vy[i] + half_dt * before.ay[i];
-        before.vz[i] = half_.vz[i] + half_dt * before.az[i];
-        before.u[i] = half_.u[i] + half_dt * before.du[i];
-    }
-    time_ += dt;
-    ++steps_;
-    compute_forces();
-
-    // Closing kick with the new forces. compute_forces may have reordered the particles, so
-    // the fields are looked up again.
-    const KickFields after = kick_fields(particles_);
-#pragma omp parallel for
-    for (std::size_t i = 0; i < count; ++i) {
-        after.vx[i] = half_.vx[i] + half_dt * after.ax[i];
-        after.vy[i] = half_.vy[i] + half_dt * after.ay[i];
-        after.vz[i] = half_.vz[i] + half_dt * after.az[i];
-        after.u[i] = half_.u[i] + half_dt * after.du[i];
-    }
-    if (forcing_) forcing_force_ = forcing_->apply(particles_, dt);
-    check_particles(particles_, steps_);
+    start_block(dt);
+    do
+        advance();
+    while (!synchronised());
 }
 
 } // namespace remora

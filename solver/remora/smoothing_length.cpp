@@ -134,7 +134,8 @@ double mean_density_guess(const Particles& particles, const Box& box, const SphC
 } // namespace
 
 SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& box,
-                                             const SphConfig& config, CellGrid& grid, long step) {
+                                             const SphConfig& config, CellGrid& grid, long step,
+                                             const ActiveSet& active) {
     auto& h = particles[Field::smoothing_length];
     const std::size_t count = particles.size();
     const double guess = mean_density_guess(particles, box, config);
@@ -156,6 +157,7 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
     Failure failure = Failure::none;
     for_each_particle_with_candidates(
         particles, box, grid, radius_of_cell, [&](std::uint32_t i, const CandidateBlock& block) {
+            if (!active.contains(i)) return;
             thread_local std::vector<double> distances; // reused, never shrunk
             const double radius = std::min(2.0 * search_margin * h[i], grid.max_radius());
             const double radius_squared = radius * radius;
@@ -190,17 +192,18 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
 }
 
 bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const SphConfig& config,
-                                     VerletList& list) {
+                                     VerletList& list, const ActiveSet& active) {
     const double* __restrict x = particles.data(Field::position_x);
     const double* __restrict y = particles.data(Field::position_y);
     const double* __restrict z = particles.data(Field::position_z);
     double* h = particles.data(Field::smoothing_length);
     const NeighbourList& pairs = list.pairs();
     double* __restrict distance = list.distances();
-    const std::size_t count = particles.size();
+    const std::size_t count = active.size();
     bool solved = true;
 #pragma omp parallel for schedule(dynamic, 256) reduction(&& : solved)
-    for (std::size_t i = 0; i < count; ++i) {
+    for (std::size_t n = 0; n < count; ++n) {
+        const std::size_t i = active[n];
         const std::uint64_t begin = pairs.offsets[i], end = pairs.offsets[i + 1];
         for (std::uint64_t k = begin; k < end; ++k) {
             const std::uint32_t j = pairs.indices[k];

@@ -3,6 +3,7 @@
 //   N_i(h) = (4 pi / 3) (2h)^3 sum_j W(r_ij, h) = N_SPH,
 // the smooth form of "N_SPH neighbours within 2h" (brief, "The SPH scheme"), with self
 // included, floored at h_min. The root is found by Newton steps safeguarded by bisection.
+#include "remora/active_set.hpp"
 #include "remora/box.hpp"
 #include "remora/neighbours.hpp"
 #include "remora/particles.hpp"
@@ -15,18 +16,21 @@ struct SmoothingLengthStats {
     int max_iterations = 0; // the most any particle needed
 };
 
-// Solves every h_i in place, starting from the current values (or from the mean density where
-// a value is zero), then rebuilds grid for the new h. Throws NumericalError naming the
-// particle when an iteration does not converge or needs a support wider than the box allows.
+// Solves h_i in place for the active particles, starting from the current values (or from the
+// mean density where a value is zero), then rebuilds grid for the new h. Throws NumericalError
+// naming the particle when an iteration does not converge or needs a support wider than the box
+// allows.
 SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& box,
-                                             const SphConfig& config, CellGrid& grid, long step);
+                                             const SphConfig& config, CellGrid& grid, long step,
+                                             const ActiveSet& active);
 
 // The same solve over the pairs of a Verlet list, with no cell search: each root is sought
-// within the reach the list was built with. Records each pair's distance in the list. Returns
+// within the reach the list was built with. Records the distance of each active particle's
+// pairs in the list. Returns
 // false, with h left at usable starting values, when a root lies beyond that reach or an iteration
 // does not converge; the caller then rebuilds with solve_smoothing_lengths, which reports a real
 // failure.
 bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const SphConfig& config,
-                                     VerletList& list);
+                                     VerletList& list, const ActiveSet& active);
 
 } // namespace remora

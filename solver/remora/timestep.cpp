@@ -1,50 +1,65 @@
 #include "remora/timestep.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace remora {
+
+TimestepCriteria::TimestepCriteria(const Particles& particles, const IntegratorConfig& integrator,
+                                   const ViscosityConfig& viscosity)
+    : h_(particles.data(Field::smoothing_length)), c_(particles.data(Field::sound_speed)),
+      max_mu_(particles.data(Field::max_viscous_mu)), ax_(particles.data(Field::acceleration_x)),
+      ay_(particles.data(Field::acceleration_y)), az_(particles.data(Field::acceleration_z)),
+      u_(particles.data(Field::internal_energy)), du_(particles.data(Field::internal_energy_rate)),
+      integrator_(integrator), viscosity_(viscosity) {}
+
+TimestepCriteria::Limit TimestepCriteria::of(std::size_t i) const {
+    const double signal = c_[i] + 1.2 * (viscosity_.alpha * c_[i] + viscosity_.beta * max_mu_[i]);
+    Limit limit{integrator_.courant * h_[i] / signal, courant};
+    const double magnitude = std::sqrt(ax_[i] * ax_[i] + ay_[i] * ay_[i] + az_[i] * az_[i]);
+    if (magnitude > 0.0) {
+        const double by_acceleration =
+            integrator_.acceleration_factor * std::sqrt(h_[i] / magnitude);
+        if (by_acceleration < limit.dt) limit = {by_acceleration, acceleration};
+    }
+    if (du_[i] < 0.0) {
+        const double by_energy = integrator_.energy_factor * u_[i] / -du_[i];
+        if (by_energy < limit.dt) limit = {by_energy, energy};
+    }
+    return limit;
+}
+
+const char* TimestepCriteria::name(Criterion criterion) {
+    static const char* const names[] = {"courant", "acceleration", "energy"};
+    return names[criterion];
+}
 
 namespace {
 
 struct Candidate {
     double dt = std::numeric_limits<double>::infinity();
     std::size_t particle = 0;
-    int criterion = 0;
+    TimestepCriteria::Criterion criterion = TimestepCriteria::courant;
 };
 
 } // namespace
 
 TimestepLimit compute_timestep(const Particles& particles, const IntegratorConfig& integrator,
                                const ViscosityConfig& viscosity) {
-    const double* h = particles.data(Field::smoothing_length);
-    const double* c = particles.data(Field::sound_speed);
-    const double* max_mu = particles.data(Field::max_viscous_mu);
-    const double* ax = particles.data(Field::acceleration_x);
-    const double* ay = particles.data(Field::acceleration_y);
-    const double* az = particles.data(Field::acceleration_z);
-    const double* u = particles.data(Field::internal_energy);
-    const double* du = particles.data(Field::internal_energy_rate);
+    const TimestepCriteria criteria(particles, integrator, viscosity);
     const std::size_t count = particles.size();
     Candidate best;
+    double longest = 0.0;
 #pragma omp declare reduction(smallest:Candidate                                                   \
                               : omp_out = omp_in.dt < omp_out.dt ? omp_in : omp_out)
-#pragma omp parallel for reduction(smallest : best)
+#pragma omp parallel for reduction(smallest : best) reduction(max : longest)
     for (std::size_t i = 0; i < count; ++i) {
-        const double signal = c[i] + 1.2 * (viscosity.alpha * c[i] + viscosity.beta * max_mu[i]);
-        const double courant = integrator.courant * h[i] / signal;
-        const double acceleration = std::sqrt(ax[i] * ax[i] + ay[i] * ay[i] + az[i] * az[i]);
-        const double by_acceleration =
-            acceleration > 0.0 ? integrator.acceleration_factor * std::sqrt(h[i] / acceleration)
-                               : std::numeric_limits<double>::infinity();
-        const double by_energy = du[i] < 0.0 ? integrator.energy_factor * u[i] / -du[i]
-                                             : std::numeric_limits<double>::infinity();
-        if (courant < best.dt) best = {courant, i, 0};
-        if (by_acceleration < best.dt) best = {by_acceleration, i, 1};
-        if (by_energy < best.dt) best = {by_energy, i, 2};
+        const TimestepCriteria::Limit limit = criteria.of(i);
+        if (limit.dt < best.dt) best = {limit.dt, i, limit.criterion};
+        longest = std::max(longest, limit.dt);
     }
-    static const char* const names[] = {"courant", "acceleration", "energy"};
-    return {best.dt, best.particle, names[best.criterion]};
+    return {best.dt, best.particle, TimestepCriteria::name(best.criterion), longest};
 }
 
 } // namespace remora

@@ -102,7 +102,8 @@ bool VerletList::covers(const Particles& particles, const Box& box) {
     return covered;
 }
 
-void VerletList::select_interacting(const Particles& particles, NeighbourList& interacting) {
+void VerletList::select_interacting(const Particles& particles, const ActiveSet& active,
+                                    NeighbourList& interacting) {
     const double* __restrict h = particles.data(Field::smoothing_length);
     const double* __restrict distance = pairs_.distances.data();
     const std::uint32_t* __restrict index = pairs_.indices.data();
@@ -136,6 +137,10 @@ void VerletList::select_interacting(const Particles& particles, NeighbourList& i
         std::uint64_t kept = 0;
         for (std::size_t i = begin; i < end; ++i) {
             const std::uint64_t before = kept;
+            if (!active.contains(i)) {
+                interacting.offsets[i + 1] = 0;
+                continue;
+            }
             for (std::uint64_t k = pairs_.offsets[i]; k < pairs_.offsets[i + 1]; ++k) {
                 out_index[kept] = index[k];
                 out_distance[kept] = distance[k];

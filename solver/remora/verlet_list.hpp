@@ -4,6 +4,7 @@
 // and the pair sums of later steps need no cell search while particles have moved, and
 // smoothing lengths have grown, by less than the skin allows. covers() checks that, with the
 // bound proved in verlet_list.cpp.
+#include "remora/active_set.hpp"
 #include "remora/box.hpp"
 #include "remora/neighbours.hpp"
 #include "remora/particles.hpp"
@@ -23,9 +24,11 @@ public:
     // positions and smoothing lengths; false before the first build and after invalidate().
     bool covers(const Particles& particles, const Box& box);
 
-    // The pairs closer than 2 max(h_i, h_j) now, in list order: the pairs of every pair sum.
-    // Valid when covers() holds, with distances() filled for the current positions.
-    void select_interacting(const Particles& particles, NeighbourList& interacting);
+    // The pairs closer than 2 max(h_i, h_j) now, in list order: the pairs of every pair sum,
+    // for the active particles (the others get none). Valid when covers() holds, with
+    // distances() filled for the active particles' current positions.
+    void select_interacting(const Particles& particles, const ActiveSet& active,
+                            NeighbourList& interacting);
 
     // Marks the list unusable, after particles were reordered, added or removed.
     void invalidate() { built_ = false; }

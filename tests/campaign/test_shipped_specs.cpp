@@ -42,6 +42,9 @@ TEST(ShippedSpecs, EachExpandsIntoItsGrid) {
                                                       {"scheme_choices", 4},
                                                       {"speed_drag", 18},
                                                       {"speed_sod", 21},
+                                                      {"time_steps", 18},
+                                                      {"time_steps_sedov", 2},
+                                                      {"time_steps_sod", 2},
                                                       {"smoke", 4}};
     for (const auto& entry : fs::directory_iterator(REMORA_CAMPAIGN_SPECS_DIR)) {
         if (entry.path().extension() != ".json") continue;

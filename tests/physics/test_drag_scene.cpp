@@ -151,6 +151,35 @@ TEST(CollisionlessClump, BarelySlowsDown) {
     EXPECT_LT(hydrodynamic, 0.99 * 500.0);
 }
 
+// Individual time steps slow the clump as global steps do: the speed it loses in 0.6 Gyr agrees
+// to well within the seed-to-seed scatter of the drag (11% in R_eff, so about 22% in the
+// force; results/speed_vs_error.md), with fewer particle updates.
+TEST(IndividualTimeSteps, SlowTheClumpAsGlobalStepsDo) {
+    auto run = [](TimeStepping stepping) {
+        Scene scene = small_drag_scene();
+        scene.integrator.time_stepping = stepping;
+        scene.integrator.t_end = 0.6 / units::internal_time_gyr;
+        Simulation simulation(scene, assemble_initial_conditions(scene));
+        const double start =
+            measure::sample_clump(simulation.particles(), scene.box, 0.0, {}).speed;
+        integrate(simulation);
+        const double loss =
+            start -
+            measure::sample_clump(simulation.particles(), scene.box, simulation.time(), {}).speed;
+        std::printf("%s steps: the clump loses %.4f km/s in 0.6 Gyr; %ld steps, %.3g particle "
+                    "updates\n",
+                    stepping == TimeStepping::global ? "global" : "individual", loss,
+                    simulation.steps(), static_cast<double>(simulation.particle_updates()));
+        return std::pair{loss, simulation.particle_updates()};
+    };
+    const auto [global_loss, global_updates] = run(TimeStepping::global);
+    const auto [individual_loss, individual_updates] = run(TimeStepping::individual);
+    // Measured 2026-12-12: 51.63 km/s global, 52.45 individual (+1.6%), with 3.1 times fewer
+    // updates. The bound, 5%, is under a quarter of the force's seed scatter.
+    EXPECT_NEAR(individual_loss / global_loss, 1.0, 0.05);
+    EXPECT_LT(individual_updates, global_updates);
+}
+
 // Hard cases run without numerical failure and conserve momentum.
 void run_hard_case(Scene scene, const char* label) {
     scene.integrator.t_end = 0.2 / units::internal_time_gyr;

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace remora {
 namespace {
@@ -33,6 +35,47 @@ TEST_P(MomentumConservation, ToRoundOffOverTwentySteps) {
                 scene.sph.density_form == DensityForm::gather ? "gather" : "symmetric", relative);
     // Round-off of ~1500 x 60 pair terms of O(1) each: well below 1e-12 of sum m|v|.
     EXPECT_LT(relative, 1e-12);
+}
+
+// With individual steps a pair's two kicks fall at different times, so momentum is conserved
+// to the integrator's error rather than to round-off; that error must fall with the step.
+// The box is split into a hot half (u x 256, 16 times the sound speed) and a cool one, so
+// that the bins span four levels and every pair across the interface is unequal.
+double momentum_change_with_individual_steps(double courant) {
+    Scene scene = testing::periodic_box_scene();
+    scene.sph.neighbours = 40;
+    scene.integrator.courant = courant;
+    scene.integrator.time_stepping = TimeStepping::individual;
+    Particles particles = testing::random_hot_particles(scene, 1500, 1.0, 42);
+    for (std::size_t i = 0; i < particles.size(); ++i)
+        if (particles[Field::position_x][i] < 0.5) particles[Field::internal_energy][i] *= 256.0;
+    Simulation simulation(scene, std::move(particles));
+    const ConservedTotals before = conserved_totals(simulation.particles());
+    const double t_end = 0.02;
+    while (simulation.time() < t_end) {
+        const TimestepLimit limit = simulation.next_timestep();
+        simulation.step(std::min(simulation.longest_block(limit), t_end - simulation.time()));
+    }
+    const ConservedTotals after = conserved_totals(simulation.particles());
+    double change = 0.0;
+    for (int a = 0; a < 3; ++a)
+        change += std::pow(after.momentum[a] - before.momentum[a], 2);
+    const double relative = std::sqrt(change) / before.momentum_scale;
+    std::printf("individual steps, Courant %.3f: |dP| / sum m|v| = %.3e after %ld sub-steps\n",
+                courant, relative, simulation.steps());
+    return relative;
+}
+
+TEST(MomentumConservation, IndividualStepsToTheIntegratorsErrorFallingWithTheStep) {
+    const double coarse = momentum_change_with_individual_steps(0.3);
+    const double fine = momentum_change_with_individual_steps(0.15);
+    // Measured 2026-12-12: 8.5e-4 at Courant 0.3, 2.4e-4 at 0.15, 1.1e-4 at 0.075: ratios
+    // 0.28 and 0.45, between second order (0.25) and first (0.5). The first-order part is
+    // expected: a particle in mid-step shows its neighbours the density and pressure of its
+    // last step's end (no prediction of rho or h, as in GADGET-2's simplest form). Bounds:
+    // 2.4 times the coarse figure, and a fall with the step.
+    EXPECT_LT(coarse, 2e-3);
+    EXPECT_LT(fine, 0.6 * coarse);
 }
 
 INSTANTIATE_TEST_SUITE_P(

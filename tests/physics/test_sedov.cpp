@@ -1,5 +1,7 @@
 // The Sedov-Taylor blast (solver/scenes/sedov.json) against the similarity solution: the shock
-// radius at two times within 5%, and total energy conserved to 1e-3.
+// radius at two times within 5%, and total energy conserved to 1e-3, with global and with
+// individual time steps (the blast's hot centre takes steps ~16 times shorter than the cold
+// gas around it: the case the Saitoh-Makino limiter was made for).
 #include "remora/analytic/sedov.hpp"
 #include "remora/diagnostics.hpp"
 #include "remora/ic/initial_conditions.hpp"
@@ -46,8 +48,19 @@ double shock_radius(const Particles& particles, const Vector3& centre, double am
     return r_max;
 }
 
-TEST(Sedov, ShockRadiusWithinFivePercentAndEnergyConserved) {
-    const Scene scene = load_scene(REMORA_SOURCE_DIR "/solver/scenes/sedov.json");
+// |P_final - P_initial| / sum m|v| (the scale of the momenta that could fail to cancel).
+double momentum_change(const ConservedTotals& initial, const ConservedTotals& final) {
+    double squared = 0.0;
+    for (int a = 0; a < 3; ++a)
+        squared += std::pow(final.momentum[a] - initial.momentum[a], 2);
+    return std::sqrt(squared) / std::max(initial.momentum_scale, final.momentum_scale);
+}
+
+class Sedov : public ::testing::TestWithParam<TimeStepping> {};
+
+TEST_P(Sedov, ShockRadiusWithinFivePercentAndEnergyConserved) {
+    Scene scene = load_scene(REMORA_SOURCE_DIR "/solver/scenes/sedov.json");
+    scene.integrator.time_stepping = GetParam();
     const auto& ic = std::get<RegionsInitialConditions>(scene.initial_conditions);
     const analytic::SedovSolution exact(ic.point_energy->energy, ic.regions[0].density,
                                         scene.eos.gamma);
@@ -68,9 +81,22 @@ TEST(Sedov, ShockRadiusWithinFivePercentAndEnergyConserved) {
     const ConservedTotals final = conserved_totals(simulation.particles());
     const double drift =
         std::abs(final.total_energy() - initial.total_energy()) / initial.total_energy();
-    std::printf("Sedov energy drift %.2e\n", drift);
+    std::printf("Sedov energy drift %.2e, momentum change %.2e, %ld steps, %.3g particle updates\n",
+                drift, momentum_change(initial, final), simulation.steps(),
+                static_cast<double>(simulation.particle_updates()));
+    // Measured 2026-12-12: drift 5.3e-4 (global), 1.8e-4 (individual).
     EXPECT_LT(drift, 1e-3);
+    // Pair forces cancel exactly when both particles are active, and only then: with
+    // individual steps a pair's two kicks fall at different times. Measured: 6.9e-16 global,
+    // 1.7e-16 individual, of sum m|v|; the bound allows 100 times that.
+    EXPECT_LT(momentum_change(initial, final), 1e-13);
 }
+
+INSTANTIATE_TEST_SUITE_P(TimeSteps, Sedov,
+                         ::testing::Values(TimeStepping::global, TimeStepping::individual),
+                         [](const auto& info) {
+                             return info.param == TimeStepping::global ? "global" : "individual";
+                         });
 
 } // namespace
 } // namespace remora

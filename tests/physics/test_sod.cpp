@@ -1,6 +1,7 @@
 // The 3D Sod shock tube against the exact Riemann solution (solver/scenes/sod.json), at two
 // resolutions: L1 errors of density, velocity and pressure at t = 0.2 within tolerances set
-// from our own convergence run, errors that fall with resolution, and total energy conserved.
+// from our own convergence run, errors that fall with resolution, and total energy conserved;
+// with global and with individual time steps, to the same tolerances.
 #include "remora/analytic/riemann.hpp"
 #include "remora/diagnostics.hpp"
 #include "remora/eos.hpp"
@@ -27,9 +28,11 @@ struct SodErrors {
 
 // Lattice spacing of the dense side in units of the tube's cross-section 0.25 / cells;
 // N_SPH as in sod.json unless given.
-SodErrors run_sod(int dense_cells_across, std::optional<double> neighbours = std::nullopt) {
+SodErrors run_sod(int dense_cells_across, std::optional<double> neighbours = std::nullopt,
+                  TimeStepping stepping = TimeStepping::global) {
     Scene scene = load_scene(REMORA_SOURCE_DIR "/solver/scenes/sod.json");
     if (neighbours) scene.sph.neighbours = *neighbours;
+    scene.integrator.time_stepping = stepping;
     const double spacing = 0.25 / dense_cells_across;
     std::get<RegionsInitialConditions>(scene.initial_conditions).particle_mass =
         std::pow(spacing, 3);
@@ -60,21 +63,28 @@ SodErrors run_sod(int dense_cells_across, std::optional<double> neighbours = std
     errors.star_pressure /= static_cast<double>(star_particles);
     errors.energy_drift =
         std::abs(final.total_energy() - initial.total_energy()) / initial.total_energy();
-    std::printf("Sod, N_SPH %g, %d dense cells across (%zu particles): L1 rho %.4e, v %.4e, "
-                "P %.4e; energy drift %.2e; star-state P %.4f (exact %.4f)\n",
-                scene.sph.neighbours, dense_cells_across, particles.size(), errors.density,
+    std::printf("Sod, N_SPH %g, %d dense cells across (%zu particles), %s steps: L1 rho %.4e, "
+                "v %.4e, P %.4e; energy drift %.2e; star-state P %.4f (exact %.4f); %ld steps, "
+                "%.3g particle updates\n",
+                scene.sph.neighbours, dense_cells_across, particles.size(),
+                stepping == TimeStepping::global ? "global" : "individual", errors.density,
                 errors.velocity, errors.pressure, errors.energy_drift, errors.star_pressure,
-                exact.star_pressure());
+                exact.star_pressure(), simulation.steps(),
+                static_cast<double>(simulation.particle_updates()));
     return errors;
 }
 
-// One test, so that each resolution runs once (ctest runs every test in its own process).
-TEST(Sod, ConvergesToExactSolutionAndConservesEnergy) {
+// One test per stepping, so that each resolution runs once in it (ctest runs every test in its
+// own process).
+class Sod : public ::testing::TestWithParam<TimeStepping> {};
+
+TEST_P(Sod, ConvergesToExactSolutionAndConservesEnergy) {
     // Tolerances: 1.25 x the L1 errors of our convergence run (2026-12-12, N_SPH = 100,
-    // 12 and 18 dense cells across): rho 1.60e-2 / 1.18e-2, v 2.46e-2 / 1.84e-2,
-    // P 2.15e-2 / 1.57e-2, energy drift 2.3e-5 / 1.5e-5.
-    const SodErrors low = run_sod(12);
-    const SodErrors high = run_sod(18);
+    // 12 and 18 dense cells across, global steps): rho 1.60e-2 / 1.18e-2, v 2.46e-2 /
+    // 1.84e-2, P 2.15e-2 / 1.57e-2, energy drift 2.3e-5 / 1.5e-5. Individual steps must meet
+    // the same.
+    const SodErrors low = run_sod(12, std::nullopt, GetParam());
+    const SodErrors high = run_sod(18, std::nullopt, GetParam());
     EXPECT_LT(low.density, 2.0e-2);
     EXPECT_LT(low.velocity, 3.1e-2);
     EXPECT_LT(low.pressure, 2.7e-2);
@@ -95,7 +105,13 @@ TEST(Sod, ConvergesToExactSolutionAndConservesEnergy) {
 // at 12 and 18 cells across, L1 rho 2.22e-2 and 2.26e-2. The test pins the bias's existence
 // (> 10%) and its resistance to resolution (L1 falls by < 10%), so that a scheme or IC change
 // that removes it shows here.
-TEST(Sod, FiftyEightNeighboursLeaveALatticeBias) {
+INSTANTIATE_TEST_SUITE_P(TimeSteps, Sod,
+                         ::testing::Values(TimeStepping::global, TimeStepping::individual),
+                         [](const auto& info) {
+                             return info.param == TimeStepping::global ? "global" : "individual";
+                         });
+
+TEST(SodLatticeBias, FiftyEightNeighboursLeaveIt) {
     const SodErrors low = run_sod(12, 58.0);
     const SodErrors high = run_sod(18, 58.0);
     const double exact =

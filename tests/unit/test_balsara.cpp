@@ -30,11 +30,12 @@ std::vector<double> balsara_factors(bool shear) {
     }
     CellGrid grid;
     NeighbourList list;
-    solve_smoothing_lengths(particles, scene.box, scene.sph, grid, 0);
+    solve_smoothing_lengths(particles, scene.box, scene.sph, grid, 0,
+                            ActiveSet::all(particles.size()));
     build_neighbour_list(particles, scene.box, grid, list);
-    compute_density(particles, list, scene.sph);
+    compute_density(particles, list, scene.sph, ActiveSet::all(particles.size()));
     apply_equation_of_state(particles, scene.eos);
-    compute_balsara_factor(particles, scene.box, list);
+    compute_balsara_factor(particles, scene.box, list, ActiveSet::all(particles.size()));
     return particles[Field::balsara_factor];
 }
 

@@ -106,7 +106,7 @@ INSTANTIATE_TEST_SUITE_P(
 // The interacting pairs a reused list yields, per particle, checked against brute force.
 void expect_brute_force_pairs(const Particles& particles, const Box& box, VerletList& verlet) {
     NeighbourList interacting;
-    verlet.select_interacting(particles, interacting);
+    verlet.select_interacting(particles, ActiveSet::all(particles.size()), interacting);
     ASSERT_EQ(interacting.size(), particles.size());
     for (std::size_t i = 0; i < particles.size(); ++i) {
         const std::set<std::uint32_t> found(interacting.indices.begin() + interacting.offsets[i],
@@ -155,7 +155,7 @@ TEST_P(VerletReuse, AcceptedListGivesBruteForcePairs) {
     Particles particles = random_particles(1500, 0.05, 0.0, 29);
     const SphConfig config = verlet_test_config();
     CellGrid grid;
-    solve_smoothing_lengths(particles, box, config, grid, 0);
+    solve_smoothing_lengths(particles, box, config, grid, 0, ActiveSet::all(particles.size()));
     const auto& h = particles[Field::smoothing_length];
     const double h_mean = std::accumulate(h.begin(), h.end(), 0.0) / static_cast<double>(h.size());
     grid.build(particles, box, 1.5 * (1.0 + skin) * h_mean);
@@ -163,7 +163,8 @@ TEST_P(VerletReuse, AcceptedListGivesBruteForcePairs) {
     EXPECT_FALSE(verlet.covers(particles, box)); // nothing built yet
     verlet.build(particles, box, grid, skin);
     displace(particles, box, displacement * skin * h_mean, 31);
-    const bool solved = solve_smoothing_lengths_in_list(particles, box, config, verlet);
+    const bool solved = solve_smoothing_lengths_in_list(particles, box, config, verlet,
+                                                        ActiveSet::all(particles.size()));
     const bool covered = solved && verlet.covers(particles, box);
     EXPECT_EQ(covered, displacement < 1.0) << "displacement " << displacement << " skins";
     if (covered) expect_brute_force_pairs(particles, box, verlet);

@@ -42,8 +42,8 @@ TEST(SmoothingLength, ReachesTargetCountToTolerance) {
     scene.sph.h_tolerance = 1e-8;
     Particles particles = prepared(scene, 2000);
     CellGrid grid;
-    const SmoothingLengthStats stats =
-        solve_smoothing_lengths(particles, scene.box, scene.sph, grid, 0);
+    const SmoothingLengthStats stats = solve_smoothing_lengths(
+        particles, scene.box, scene.sph, grid, 0, ActiveSet::all(particles.size()));
     EXPECT_LE(stats.max_iterations, scene.sph.h_max_iterations);
     for (std::size_t i = 0; i < particles.size(); i += 37) {
         const double count =
@@ -58,7 +58,8 @@ TEST(SmoothingLength, FloorIsRespected) {
     scene.sph.h_min = 0.09; // above most solutions for 2000 particles in a unit box
     Particles particles = prepared(scene, 2000);
     CellGrid grid;
-    solve_smoothing_lengths(particles, scene.box, scene.sph, grid, 0);
+    solve_smoothing_lengths(particles, scene.box, scene.sph, grid, 0,
+                            ActiveSet::all(particles.size()));
     int at_floor = 0;
     for (std::size_t i = 0; i < particles.size(); ++i) {
         const double h = particles[Field::smoothing_length][i];
@@ -77,7 +78,8 @@ TEST(SmoothingLength, NonConvergenceStopsNamingTheParticle) {
     Particles particles = prepared(scene, 500);
     CellGrid grid;
     try {
-        solve_smoothing_lengths(particles, scene.box, scene.sph, grid, 7);
+        solve_smoothing_lengths(particles, scene.box, scene.sph, grid, 7,
+                                ActiveSet::all(particles.size()));
         FAIL() << "expected a NumericalError";
     } catch (const NumericalError& error) {
         EXPECT_EQ(error.step, 7);

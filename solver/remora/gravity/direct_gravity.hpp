@@ -23,11 +23,20 @@ struct DirectGravityConfig {
     RepulsiveCoreParameters repulsive_core{}; // a and n of Eq. 14; unused by the spline
 };
 
-// Adds, for every member i, -G sum_j m_j g(r_ij) r_ij over the other members j into the
-// acceleration fields, which the caller has enabled. Throws std::invalid_argument for a
-// non-positive softening or a member index out of range.
+// Adds, for every target i, -G sum_j m_j g(r_ij) r_ij over the other members j into the
+// acceleration fields, which the caller has enabled. The targets are members (all of them, or
+// those whose step ends now). Throws std::invalid_argument for a non-positive softening or an
+// index out of range.
 void add_direct_gravity(Particles& particles, const Box& box,
                         const std::vector<std::uint32_t>& members,
+                        const std::vector<std::uint32_t>& targets,
                         const DirectGravityConfig& config);
+
+// Every member a target.
+inline void add_direct_gravity(Particles& particles, const Box& box,
+                               const std::vector<std::uint32_t>& members,
+                               const DirectGravityConfig& config) {
+    add_direct_gravity(particles, box, members, members, config);
+}
 
 } // namespace remora::gravity

@@ -2,6 +2,8 @@
 
 #include "remora/units.hpp"
 
+#include <stdexcept>
+
 namespace remora::gravity {
 
 std::unique_ptr<GravityModule> GravityModule::create(const Scene& scene) {
@@ -21,17 +23,22 @@ GravityModule::GravityModule(const Scene& scene) : box_(scene.box), type_(scene.
                           scene.gravity.softening);
 }
 
-void GravityModule::add_accelerations(Particles& particles) {
+void GravityModule::add_accelerations(Particles& particles, const ActiveSet& active) {
     if (periodic_) {
+        if (!active.everyone())
+            throw std::logic_error("periodic gravity needs every particle active");
         periodic_->add_accelerations(particles);
         return;
     }
     members_.clear();
+    targets_.clear();
     const bool phased = particles.has(Field::phase);
     for (std::size_t i = 0; i < particles.size(); ++i)
-        if (!phased || particles[Field::phase][i] == 1.0)
+        if (!phased || particles[Field::phase][i] == 1.0) {
             members_.push_back(static_cast<std::uint32_t>(i));
-    add_direct_gravity(particles, box_, members_, direct_);
+            if (active.contains(i)) targets_.push_back(static_cast<std::uint32_t>(i));
+        }
+    add_direct_gravity(particles, box_, members_, targets_, direct_);
 }
 
 } // namespace remora::gravity

@@ -19,6 +19,8 @@ NLOHMANN_JSON_SERIALIZE_ENUM(SofteningLaw, {{SofteningLaw::spline, "spline"},
                                             {SofteningLaw::repulsive, "repulsive"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(ClumpMode, {{ClumpMode::free, "free"},
                                          {ClumpMode::constant_velocity, "constant_velocity"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(TimeStepping, {{TimeStepping::global, "global"},
+                                            {TimeStepping::individual, "individual"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(Arrangement,
                              {{Arrangement::lattice, "lattice"}, {Arrangement::random, "random"}})
 
@@ -210,6 +212,12 @@ void from_json(const json& object, Scene& scene) {
     read(integrator, "acceleration_factor", scene.integrator.acceleration_factor);
     read(integrator, "energy_factor", scene.integrator.energy_factor);
     read(integrator, "dt_min", scene.integrator.dt_min);
+    if (integrator.contains("time_steps")) {
+        const json& steps = integrator.at("time_steps");
+        read(steps, "type", scene.integrator.time_stepping);
+        read(steps, "max_bin", scene.integrator.max_bin);
+        read(steps, "neighbour_bins", scene.integrator.neighbour_bins);
+    }
 
     const json& gravity = section(object, "gravity");
     read(gravity, "type", scene.gravity.type);
@@ -271,6 +279,9 @@ void to_json(json& object, const Scene& scene) {
                        {"dt_min", scene.integrator.dt_min}};
     write(integrator, "t_end", scene.integrator.t_end);
     write(integrator, "max_steps", scene.integrator.max_steps);
+    integrator["time_steps"] = {{"type", scene.integrator.time_stepping},
+                                {"max_bin", scene.integrator.max_bin},
+                                {"neighbour_bins", scene.integrator.neighbour_bins}};
     object["integrator"] = integrator;
     object["gravity"] = {{"type", scene.gravity.type},
                          {"softening", scene.gravity.softening},

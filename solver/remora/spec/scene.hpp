@@ -46,6 +46,10 @@ struct ViscosityConfig {
     bool balsara = false;
 };
 
+// integrator.time_steps: one step for every particle, or hierarchical power-of-two steps in
+// blocks (time_bins.hpp).
+enum class TimeStepping { global, individual };
+
 struct IntegratorConfig {
     std::optional<double> t_end;
     std::optional<long> max_steps;
@@ -53,6 +57,9 @@ struct IntegratorConfig {
     double acceleration_factor = 0.3;
     double energy_factor = 0.3;
     double dt_min = 1e-12;
+    TimeStepping time_stepping = TimeStepping::global;
+    int max_bin = 12;       // the shortest step is the block's 2^-max_bin
+    int neighbour_bins = 2; // Saitoh-Makino: steps at most 2^neighbour_bins times a neighbour's
 };
 
 struct BoxShape {

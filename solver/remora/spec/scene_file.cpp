@@ -31,6 +31,18 @@ void check_scene(const Scene& scene, const std::string& source) {
             if (scene.output.snapshot_times[i] > *scene.integrator.t_end)
                 reject(source, "/output/snapshot_times/" + std::to_string(i),
                        "snapshot time lies after integrator.t_end");
+    // Individual steps kick each particle when its own step ends: the constant-velocity
+    // forcing needs the whole clump kicked together, and the PM mesh would be recomputed
+    // for all particles at every sub-step.
+    if (scene.integrator.time_stepping == TimeStepping::individual) {
+        if (scene.clump_mode == ClumpMode::constant_velocity)
+            reject(source, "/integrator/time_steps",
+                   "individual time steps need clump_mode free (the constant-velocity forcing "
+                   "kicks the whole clump at once)");
+        if (scene.gravity.type == GravityType::periodic)
+            reject(source, "/integrator/time_steps",
+                   "individual time steps need gravity type none or clump, not periodic");
+    }
     if (const auto* regions = std::get_if<RegionsInitialConditions>(&scene.initial_conditions))
         for (std::size_t i = 0; i < regions->regions.size(); ++i)
             check_region_inside_box(regions->regions[i], scene.box, source,
