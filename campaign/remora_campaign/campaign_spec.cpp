@@ -36,6 +36,8 @@ CampaignSpec load_campaign(const fs::path& file) {
     spec.zip = document.value("zip", false);
     spec.jobs = document.value("jobs", 2);
     spec.timeout_s = document.value("timeout_s", 7200.0);
+    if (document.contains("memory_limit_mb"))
+        spec.memory_limit_mb = document.at("memory_limit_mb").get<long long>();
     spec.slurm = slurm_resources_from(document);
     if (spec.slurm.time.empty()) spec.slurm.time = slurm_time_limit(spec.timeout_s);
     const fs::path directory = fs::absolute(file).parent_path();

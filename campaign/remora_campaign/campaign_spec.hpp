@@ -34,6 +34,7 @@ struct CampaignSpec {
     bool zip = false;
     int jobs = 2;
     double timeout_s = 7200.0;
+    std::optional<long long> memory_limit_mb; // local backend: each solver's address space
     SlurmResources slurm; // its time filled in from timeout_s when the spec gives none
     std::optional<TableSpec> table;
 };

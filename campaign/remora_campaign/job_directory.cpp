@@ -27,15 +27,19 @@ fs::path run_directory_of(const fs::path& work_directory, const std::string& id)
 fs::path write_scene_file(const fs::path& work_directory, const std::string& id,
                           const nlohmann::json& scene) {
     const fs::path job_directory = work_directory / id;
-    fs::create_directories(job_directory);
+    std::error_code error;
+    fs::create_directories(job_directory, error);
+    if (error)
+        throw StorageError("cannot create the job directory " + job_directory.string() + ": " +
+                           error.message());
     const fs::path scene_file = job_directory / "scene.json";
-    std::ofstream(scene_file) << scene.dump(2) << '\n';
+    write_file_whole(scene_file, scene.dump(2) + '\n');
     return scene_file;
 }
 
 void stamp_result(const fs::path& run_directory) {
-    std::ofstream(run_directory / "result.sha256")
-        << sha256_hex(read_file(run_directory / "result.json")) << '\n';
+    write_file_whole(run_directory / "result.sha256",
+                     sha256_hex(read_file(run_directory / "result.json")) + '\n');
 }
 
 bool stamp_if_complete(const fs::path& run_directory) {

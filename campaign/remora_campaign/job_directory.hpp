@@ -2,6 +2,8 @@
 // What every backend does to a job's directory WORK/<id>: the scene the solver reads, the run
 // directory the solver creates whole or not at all, the integrity stamp the manager adds
 // before ingest, and the log that explains a failure.
+#include "remora_campaign/storage.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
@@ -14,12 +16,12 @@ namespace remora::campaign {
 std::filesystem::path run_directory_of(const std::filesystem::path& work_directory,
                                        const std::string& id);
 
-// Writes WORK/<id>/scene.json, creating the directory; returns the file.
+// Writes WORK/<id>/scene.json, creating the directory; returns the file. Throws StorageError.
 std::filesystem::path write_scene_file(const std::filesystem::path& work_directory,
                                        const std::string& id, const nlohmann::json& scene);
 
 // Writes result.sha256 beside result.json, so that a result edited after the run no longer
-// matches when it is ingested.
+// matches when it is ingested. Throws StorageError.
 void stamp_result(const std::filesystem::path& run_directory);
 
 // True when the solver finished in run_directory (result.json is there); stamps it when the

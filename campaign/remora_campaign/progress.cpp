@@ -1,6 +1,7 @@
 #include "remora_campaign/progress.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <unistd.h>
 
@@ -23,9 +24,10 @@ std::string duration_text(double seconds) {
 } // namespace
 
 CampaignProgress::CampaignProgress(std::string name, std::size_t total, std::size_t cached,
-                                   std::size_t stale, int parallel, bool enabled)
+                                   std::size_t stale, int parallel, bool enabled, Clock clock)
     : name_(std::move(name)), total_(total), cached_(cached), stale_(stale),
-      parallel_(std::max(parallel, 1)), enabled_(enabled) {
+      parallel_(std::max(parallel, 1)), enabled_(enabled), clock_(std::move(clock)),
+      start_(clock_()) {
     show();
 }
 
@@ -43,7 +45,7 @@ void CampaignProgress::note(const std::string& text) {
 void CampaignProgress::finished(bool ok, double wall_time_s) {
     running_ = running_ > 0 ? running_ - 1 : 0;
     (ok ? done_ : failed_) += 1;
-    job_seconds_ += std::max(wall_time_s, 0.0);
+    if (std::isfinite(wall_time_s) && wall_time_s > 0) job_seconds_ += wall_time_s;
     show();
 }
 
@@ -62,8 +64,7 @@ std::string CampaignProgress::line() const {
 }
 
 std::string CampaignProgress::summary() const {
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double elapsed = std::max(std::chrono::duration<double>(clock_() - start_).count(), 0.0);
     char text[256];
     std::snprintf(text, sizeof text, "%s: %zu jobs, %zu run now, %zu cached, %zu failed, in %s",
                   name_.c_str(), total_, done_, cached_, failed_, duration_text(elapsed).c_str());

@@ -3,19 +3,24 @@
 // ETA from the measured job times (a monotonic clock, so wall-clock changes cannot break it).
 #include <chrono>
 #include <cstddef>
+#include <functional>
 #include <string>
 
 namespace remora::campaign {
 
 class CampaignProgress {
 public:
-    // stale: how many of the cached results came from another solver version.
+    using Clock = std::function<std::chrono::steady_clock::time_point()>;
+
+    // stale: how many of the cached results came from another solver version. The clock times
+    // the campaign for the summary; tests give one that stands still or runs backwards.
     CampaignProgress(std::string name, std::size_t total, std::size_t cached, std::size_t stale,
-                     int parallel, bool enabled);
+                     int parallel, bool enabled, Clock clock = std::chrono::steady_clock::now);
 
     void started();
     // A line of its own above the progress line ("submitted 4 jobs as Slurm array 12").
     void note(const std::string& text);
+    // A wall time that is negative or not finite (a clock that jumped) counts as zero.
     void finished(bool ok, double wall_time_s);
     std::string line() const;
     std::string summary() const;
@@ -29,7 +34,8 @@ private:
     double job_seconds_ = 0.0; // summed over finished jobs
     int parallel_;
     bool enabled_;
-    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+    Clock clock_;
+    std::chrono::steady_clock::time_point start_;
 };
 
 } // namespace remora::campaign

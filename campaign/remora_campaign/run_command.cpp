@@ -180,17 +180,26 @@ void refuse_jobs_in_slurm(const Work& work, const CampaignSpec& spec, const RunO
                              " --backend slurm` reattaches to them and records how they end");
 }
 
+// A storage failure stops the campaign, not one job: the jobs it left unfinished are pending
+// again, so that the same command runs them once there is space or permission.
 void run_locally(Store& store, const Work& work, const RunnerOptions& runner,
                  CampaignProgress& progress,
                  const std::function<void(const JobOutcome&)>& finished) {
     const std::string host = host_name();
-    run_jobs(
-        work.to_run, runner,
-        [&](const std::string& id) {
-            store.mark_running(id, host, static_cast<double>(std::time(nullptr)));
-            progress.started();
-        },
-        finished);
+    try {
+        run_jobs(
+            work.to_run, runner,
+            [&](const std::string& id) {
+                store.mark_running(id, host, static_cast<double>(std::time(nullptr)));
+                progress.started();
+            },
+            finished);
+    } catch (const StorageError& error) {
+        store.requeue_running();
+        throw StorageError(std::string(error.what()) +
+                           "\nthe campaign stopped; its unfinished jobs are pending: run it "
+                           "again once the job directories can be written");
+    }
 }
 
 SlurmOptions slurm_options(const CommonOptions& common, const RunOptions& options,
@@ -293,6 +302,7 @@ int run_campaign(const CommonOptions& common, const RunOptions& options) {
         runner.work_directory = work_directory;
         runner.jobs = local_jobs;
         runner.timeout_s = spec.timeout_s;
+        runner.memory_limit_mb = spec.memory_limit_mb;
         run_locally(store, work, runner, progress, finished);
     }
     if (!options.quiet) std::fprintf(stderr, "\n%s\n", progress.summary().c_str());

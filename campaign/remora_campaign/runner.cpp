@@ -1,11 +1,14 @@
 #include "remora_campaign/runner.hpp"
 
+#include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <fcntl.h>
 #include <map>
-#include <sstream>
 #include <stdexcept>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -27,26 +30,77 @@ struct Running {
     double started_at;
 };
 
-pid_t start_solver(const RunnerOptions& options, const JobToRun& job) {
-    const fs::path scene_file = write_scene_file(options.work_directory, job.id, job.scene);
-    const std::string log = (options.work_directory / job.id / "solver.log").string();
-    const pid_t child = fork();
-    if (child < 0) throw std::runtime_error("cannot fork a solver process");
-    if (child == 0) {
-        const int out = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (out >= 0) {
-            dup2(out, STDOUT_FILENO);
-            dup2(out, STDERR_FILENO);
+fs::path log_of(const RunnerOptions& options, const std::string& id) {
+    return options.work_directory / id / "solver.log";
+}
+
+// Opened by the manager rather than the child: a log that cannot be created is a storage
+// failure to stop at, not a run whose last words silently go nowhere.
+int open_log(const fs::path& log) {
+    const int descriptor = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (descriptor < 0)
+        throw StorageError("cannot create " + log.string() + ": " + std::strerror(errno));
+    return descriptor;
+}
+
+// In the child, between fork and exec. The memory limit caps the address space, so that a job
+// needing more fails there (the solver reports std::bad_alloc as out of memory) instead of
+// taking the machine's memory from every other job.
+[[noreturn]] void exec_solver(const RunnerOptions& options, int log, const char* solver,
+                              const char* scene, const char* run) {
+    dup2(log, STDOUT_FILENO);
+    dup2(log, STDERR_FILENO);
+    if (options.memory_limit_mb) {
+        const rlim_t bytes = static_cast<rlim_t>(*options.memory_limit_mb) << 20;
+        const rlimit limit{bytes, bytes};
+        if (setrlimit(RLIMIT_AS, &limit) != 0) {
+            static constexpr char message[] = "campaign: cannot set the memory limit\n";
+            (void)!write(STDERR_FILENO, message, sizeof message - 1);
+            _exit(127);
         }
-        const std::string solver = options.solver.string(), scene = scene_file.string(),
-                          run = run_directory_of(options.work_directory, job.id).string();
-        execl(solver.c_str(), solver.c_str(), "run", scene.c_str(), "--out", run.c_str(), "--quiet",
-              "--overwrite", "--threads", "1", static_cast<char*>(nullptr));
-        _exit(127);
     }
+    execl(solver, solver, "run", scene, "--out", run, "--quiet", "--overwrite", "--threads", "1",
+          static_cast<char*>(nullptr));
+    _exit(127);
+}
+
+pid_t start_solver(const RunnerOptions& options, const JobToRun& job) {
+    const std::string scene = write_scene_file(options.work_directory, job.id, job.scene).string(),
+                      solver = options.solver.string(),
+                      run = run_directory_of(options.work_directory, job.id).string();
+    const int log = open_log(log_of(options, job.id));
+    const pid_t child = fork();
+    if (child == 0) exec_solver(options, log, solver.c_str(), scene.c_str(), run.c_str());
+    close(log);
+    if (child < 0)
+        throw std::runtime_error(std::string("cannot fork a solver process: ") +
+                                 std::strerror(errno));
     return child;
 }
 
+std::string seconds_text(double seconds) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g s", seconds);
+    return text;
+}
+
+// "killed by signal 9 (SIGKILL; out of memory?)": the kernel's OOM killer sends SIGKILL, and
+// this manager's own kills are reported as timeouts instead.
+std::string ending_of(const RunnerOptions& options, int wait_status) {
+    if (WIFSIGNALED(wait_status)) {
+        const int signal = WTERMSIG(wait_status);
+        const char* name = sigabbrev_np(signal);
+        return "solver killed by signal " + std::to_string(signal) + " (SIG" + (name ? name : "?") +
+               (signal == SIGKILL ? "; out of memory?)" : ")");
+    }
+    std::string text = "solver exited with code " + std::to_string(WEXITSTATUS(wait_status));
+    if (options.memory_limit_mb)
+        text += " (memory_limit_mb " + std::to_string(*options.memory_limit_mb) + ")";
+    return text;
+}
+
+// Throws StorageError for a failure the job's file system explains (full, read-only): the job
+// then stays unfinished, to run again once the space is back.
 JobOutcome finish(const RunnerOptions& options, const Running& running, int wait_status,
                   bool timed_out) {
     JobOutcome outcome;
@@ -55,23 +109,21 @@ JobOutcome finish(const RunnerOptions& options, const Running& running, int wait
     outcome.run_directory = run_directory_of(options.work_directory, running.id);
     outcome.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - running.start).count();
-    const fs::path log = options.work_directory / running.id / "solver.log";
+    const std::string last_words = log_tail(log_of(options, running.id));
     if (timed_out) {
         outcome.status = "timed_out";
-        outcome.error =
-            "killed after the per-job timeout of " + std::to_string(options.timeout_s) + " s";
+        outcome.error = "killed after the per-job timeout of " + seconds_text(options.timeout_s) +
+                        " (timeout_s): " + last_words;
     } else if (WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0 &&
                fs::exists(outcome.run_directory / "result.json")) {
         outcome.status = "done";
         stamp_result(outcome.run_directory);
     } else {
+        const std::string ending = ending_of(options, wait_status);
+        if (const auto problem = storage_problem(options.work_directory / running.id))
+            throw StorageError(*problem + "; " + ending + ": " + last_words);
         outcome.status = "failed";
-        std::ostringstream reason;
-        if (WIFSIGNALED(wait_status))
-            reason << "solver killed by signal " << WTERMSIG(wait_status);
-        else
-            reason << "solver exited with code " << WEXITSTATUS(wait_status);
-        outcome.error = reason.str() + ": " + log_tail(log);
+        outcome.error = ending + ": " + last_words;
     }
     return outcome;
 }
@@ -82,25 +134,35 @@ void run_jobs(const std::vector<JobToRun>& jobs, const RunnerOptions& options,
               const std::function<void(const std::string&)>& on_started,
               const std::function<void(const JobOutcome&)>& on_finished) {
     std::map<pid_t, Running> running;
-    std::size_t next = 0;
-    while (next < jobs.size() || !running.empty()) {
-        while (next < jobs.size() && static_cast<int>(running.size()) < options.jobs) {
-            const JobToRun& job = jobs[next++];
-            const fs::path complete = run_directory_of(options.work_directory, job.id);
-            if (stamp_if_complete(complete)) { // finished before the manager died
-                on_finished({job.id, "done", "", 0.0, unix_time(), complete});
-                continue;
-            }
-            const pid_t child = start_solver(options, job);
-            running[child] = {job.id, std::chrono::steady_clock::now(), unix_time()};
-            on_started(job.id);
+    // The first storage failure: no job starts after it, the running ones are seen to the end.
+    std::optional<StorageError> stopped;
+    const auto unless_storage_fails = [&](const std::function<void()>& step) {
+        try {
+            step();
+        } catch (const StorageError& error) {
+            if (!stopped) stopped = error;
         }
+    };
+    std::size_t next = 0;
+    while ((!stopped && next < jobs.size()) || !running.empty()) {
+        while (!stopped && next < jobs.size() && static_cast<int>(running.size()) < options.jobs)
+            unless_storage_fails([&] {
+                const JobToRun& job = jobs[next++];
+                const fs::path complete = run_directory_of(options.work_directory, job.id);
+                if (stamp_if_complete(complete)) { // finished before the manager died
+                    on_finished({job.id, "done", "", 0.0, unix_time(), complete});
+                    return;
+                }
+                const pid_t child = start_solver(options, job);
+                running[child] = {job.id, std::chrono::steady_clock::now(), unix_time()};
+                on_started(job.id);
+            });
         int wait_status = 0;
         const pid_t ended = waitpid(-1, &wait_status, WNOHANG);
         if (ended > 0 && running.count(ended)) {
             const Running job = running[ended];
             running.erase(ended);
-            on_finished(finish(options, job, wait_status, false));
+            unless_storage_fails([&] { on_finished(finish(options, job, wait_status, false)); });
             continue;
         }
         for (auto it = running.begin(); it != running.end();) {
@@ -118,6 +180,7 @@ void run_jobs(const std::vector<JobToRun>& jobs, const RunnerOptions& options,
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
+    if (stopped) throw *stopped;
 }
 
 } // namespace remora::campaign

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,12 +33,17 @@ struct RunnerOptions {
     std::filesystem::path solver;
     std::filesystem::path work_directory;
     int jobs = 2;
-    double timeout_s = 7200.0;
+    double timeout_s = 7200.0;                // a job running longer is killed (SIGKILL)
+    std::optional<long long> memory_limit_mb; // each solver's address space (RLIMIT_AS)
 };
 
 // Runs every job and calls on_started / on_finished from the calling thread, in the order
 // things happen. A job whose run directory is already complete (a manager killed after the
-// solver finished) is not run again: it is reported done at once.
+// solver finished) is not run again: it is reported done at once. When the job directories
+// cannot be written (StorageError, also for a solver that failed on a full or read-only file
+// system), no further job starts; the running ones are seen to the end, then the first such
+// error is thrown. A job whose outcome it prevented is never reported finished: to the caller
+// it is still running.
 void run_jobs(const std::vector<JobToRun>& jobs, const RunnerOptions& options,
               const std::function<void(const std::string& id)>& on_started,
               const std::function<void(const JobOutcome&)>& on_finished);

@@ -1,15 +1,24 @@
 #include "remora_campaign/sqlite.hpp"
 
+#include "remora_campaign/storage.hpp"
+
 #include <stdexcept>
 
 namespace remora::campaign::sqlite {
 
 namespace {
 
+// code: the SQLite result code, when the failure has one. SQLite names what failed ("attempt to
+// write a readonly database", "disk I/O error") but not why the file system refused it.
 std::string describe(const std::filesystem::path& file, std::string_view reason,
-                     std::string_view sql) {
+                     std::string_view sql, int code = SQLITE_OK) {
     std::string message = "SQLite error in " + file.string() + ": " + std::string(reason);
     if (!sql.empty()) message += " (SQL: " + std::string(sql) + ")";
+    const int primary = code & 0xff;
+    if (primary == SQLITE_READONLY || primary == SQLITE_FULL || primary == SQLITE_IOERR ||
+        primary == SQLITE_CANTOPEN)
+        if (const auto problem = storage_problem(file.has_parent_path() ? file.parent_path() : "."))
+            message += "; " + *problem;
     return message;
 }
 
@@ -22,7 +31,7 @@ Database::Database(const std::filesystem::path& file, int flags) : file_(file) {
     connection_.reset(connection);
     if (code != SQLITE_OK) {
         const std::string reason = connection ? sqlite3_errmsg(connection) : sqlite3_errstr(code);
-        throw std::runtime_error(describe(file, "cannot open: " + reason, ""));
+        throw std::runtime_error(describe(file, "cannot open: " + reason, "", code));
     }
     sqlite3_extended_result_codes(connection, 1);
 }
@@ -30,10 +39,11 @@ Database::Database(const std::filesystem::path& file, int flags) : file_(file) {
 void Database::execute(std::string_view sql) {
     const std::string text(sql);
     char* error = nullptr;
-    if (sqlite3_exec(handle(), text.c_str(), nullptr, nullptr, &error) == SQLITE_OK) return;
+    const int code = sqlite3_exec(handle(), text.c_str(), nullptr, nullptr, &error);
+    if (code == SQLITE_OK) return;
     const std::string reason = error ? error : sqlite3_errmsg(handle());
     sqlite3_free(error);
-    throw std::runtime_error(describe(file_, reason, sql));
+    throw std::runtime_error(describe(file_, reason, sql, sqlite3_extended_errcode(handle())));
 }
 
 Statement Database::prepare(std::string_view sql) {
@@ -45,7 +55,8 @@ long long Database::changes() const {
 }
 
 void Database::fail(std::string_view sql) const {
-    throw std::runtime_error(describe(file_, sqlite3_errmsg(handle()), sql));
+    throw std::runtime_error(
+        describe(file_, sqlite3_errmsg(handle()), sql, sqlite3_extended_errcode(handle())));
 }
 
 Statement::Statement(Database& database, std::string_view sql) : database_(&database), sql_(sql) {

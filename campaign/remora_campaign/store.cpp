@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 namespace remora::campaign {
@@ -19,59 +22,95 @@ constexpr std::array<std::string_view, 5> status_names{"pending", "running", "do
 constexpr std::array<std::string_view, 6> tables{"campaigns", "jobs",   "campaign_jobs",
                                                  "results",   "series", "manager_lock"};
 
-// Where each column of the results table is found in result.json.
-struct ResultColumn {
-    std::string_view name;
-    std::string_view pointer;
-};
-
-constexpr std::array<ResultColumn, 21> result_columns{{
-    {"particles", "/particles"},
-    {"steps", "/steps"},
-    {"wall_time_s", "/wall_time_s"},
-    {"ns_per_particle_update", "/ns_per_particle_update"},
-    {"mach", "/drag/mach"},
-    {"estimator", "/drag/estimator"},
-    {"r_eff", "/drag/r_eff"},
-    {"r_eff_over_h_clump", "/drag/r_eff_over_h_clump"},
-    {"r_eff_over_h_hot", "/drag/r_eff_over_h_hot"},
-    {"r_eff_over_h_ij", "/drag/r_eff_over_h_ij"},
-    {"h_clump", "/drag/h_clump"},
-    {"h_hot", "/drag/h_hot"},
-    {"h_ij", "/drag/h_ij"},
-    {"fit_r_eff", "/drag/fit/r_eff"},
-    {"fit_physical", "/drag/fit/physical"},
-    {"early_radius", "/drag/early_radius"},
-    {"force_mean", "/drag/force/mean"},
-    {"force_error", "/drag/force/standard_error"},
-    {"remoras_max", "/drag/remoras/max"},
-    {"energy_drift", "/conservation/energy_relative_drift"},
-    {"momentum_change", "/conservation/momentum_relative_change"},
+constexpr std::array<ResultColumn, 21> columns_from_result{{
+    {"particles", "/particles", ColumnKind::integer},
+    {"steps", "/steps", ColumnKind::integer},
+    {"wall_time_s", "/wall_time_s", ColumnKind::real},
+    {"ns_per_particle_update", "/ns_per_particle_update", ColumnKind::real},
+    {"mach", "/drag/mach", ColumnKind::real},
+    {"estimator", "/drag/estimator", ColumnKind::text},
+    {"r_eff", "/drag/r_eff", ColumnKind::real},
+    {"r_eff_over_h_clump", "/drag/r_eff_over_h_clump", ColumnKind::real},
+    {"r_eff_over_h_hot", "/drag/r_eff_over_h_hot", ColumnKind::real},
+    {"r_eff_over_h_ij", "/drag/r_eff_over_h_ij", ColumnKind::real},
+    {"h_clump", "/drag/h_clump", ColumnKind::real},
+    {"h_hot", "/drag/h_hot", ColumnKind::real},
+    {"h_ij", "/drag/h_ij", ColumnKind::real},
+    {"fit_r_eff", "/drag/fit/r_eff", ColumnKind::real},
+    {"fit_physical", "/drag/fit/physical", ColumnKind::boolean},
+    {"early_radius", "/drag/early_radius", ColumnKind::real},
+    {"force_mean", "/drag/force/mean", ColumnKind::real},
+    {"force_error", "/drag/force/standard_error", ColumnKind::real},
+    {"remoras_max", "/drag/remoras/max", ColumnKind::integer},
+    {"energy_drift", "/conservation/energy_relative_drift", ColumnKind::real},
+    {"momentum_change", "/conservation/momentum_relative_change", ColumnKind::real},
 }};
 
 std::string insert_result_sql() {
     std::string names = "job_id, solver_version, result_json";
     std::string values = "?1, ?2, ?3";
-    for (std::size_t index = 0; index < result_columns.size(); ++index) {
-        names += ", " + std::string(result_columns[index].name);
+    for (std::size_t index = 0; index < columns_from_result.size(); ++index) {
+        names += ", " + std::string(columns_from_result[index].name);
         values += ", ?" + std::to_string(index + 4);
     }
     return "INSERT OR REPLACE INTO results (" + names + ") VALUES (" + values + ")";
 }
 
-void bind_json(sqlite::Statement& statement, int index, const nlohmann::json& value) {
-    if (value.is_boolean())
-        statement.bind(index, value.get<bool>());
-    else if (value.is_number_integer())
-        statement.bind(index, value.get<long long>());
-    else if (value.is_number())
-        statement.bind(index, value.get<double>());
-    else if (value.is_string())
-        statement.bind(index, value.get<std::string>());
-    else if (value.is_null())
+// Exactly representable in SQLite's 64-bit INTEGER: a signed or small enough unsigned integer,
+// or a float with an integral value in range (2^63 itself is not).
+bool fits_integer_column(const nlohmann::json& value) {
+    constexpr double limit = 9223372036854775808.0;
+    if (value.is_number_unsigned())
+        return value.get<std::uint64_t>() <=
+               static_cast<std::uint64_t>(std::numeric_limits<long long>::max());
+    if (value.is_number_integer()) return true;
+    const double number = value.get<double>();
+    return std::trunc(number) == number && number >= -limit && number < limit;
+}
+
+// What a column of this kind needs, when the value is not that; nothing when it fits.
+std::optional<std::string_view> unfit_for(ColumnKind kind, const nlohmann::json& value) {
+    switch (kind) {
+    case ColumnKind::integer:
+        if (value.is_number() && fits_integer_column(value)) return std::nullopt;
+        return "an integer that fits in 64 bits";
+    case ColumnKind::real:
+        if (value.is_number()) return std::nullopt;
+        return "a number";
+    case ColumnKind::text:
+        if (value.is_string()) return std::nullopt;
+        return "a string";
+    default:
+        if (value.is_boolean()) return std::nullopt;
+        return "true or false";
+    }
+}
+
+// Found by fuzz/result_ingest_fuzzer: the result schema leaves most drag fields untyped, and a
+// string, an object or an integer beyond 2^63 was stored as it came (text in a REAL column, a
+// wrapped negative count), a wrong number the tables would then read.
+void bind_column(sqlite::Statement& statement, int index, const nlohmann::json& value,
+                 const ResultColumn& column) {
+    if (value.is_null()) {
         statement.bind_null(index);
+        return;
+    }
+    if (const auto needed = unfit_for(column.kind, value)) {
+        std::string shown = value.dump();
+        if (shown.size() > 60) shown = shown.substr(0, 57) + "...";
+        throw std::runtime_error("result.json: " + std::string(column.pointer) + " is " + shown +
+                                 ", not " + std::string(*needed) + " (results column " +
+                                 std::string(column.name) + ")");
+    }
+    if (column.kind == ColumnKind::text)
+        statement.bind(index, value.get<std::string>());
+    else if (column.kind == ColumnKind::real)
+        statement.bind(index, value.get<double>());
+    else if (value.is_boolean())
+        statement.bind(index, value.get<bool>());
     else
-        statement.bind(index, value.dump());
+        statement.bind(index, value.is_number_float() ? static_cast<long long>(value.get<double>())
+                                                      : value.get<long long>());
 }
 
 const nlohmann::json& value_at(const nlohmann::json& document, std::string_view pointer) {
@@ -104,9 +143,10 @@ void write_result(sqlite::Database& database, const std::string& job_id, const R
     auto insert = database.prepare(insert_result_sql());
     insert.bind_all(job_id, record.result.at("solver_version").get<std::string>(),
                     record.result_text);
-    for (std::size_t index = 0; index < result_columns.size(); ++index)
-        bind_json(insert, static_cast<int>(index + 4),
-                  value_at(record.result, result_columns[index].pointer));
+    for (std::size_t index = 0; index < columns_from_result.size(); ++index)
+        bind_column(insert, static_cast<int>(index + 4),
+                    value_at(record.result, columns_from_result[index].pointer),
+                    columns_from_result[index]);
     insert.run();
 }
 
@@ -125,22 +165,27 @@ void write_series(sqlite::Database& database, const std::string& job_id,
     }
 }
 
-// Without a measured wall time, the job ran from its start to now, or failing that for as
-// long as the solver says it did.
+// Without a measured wall time, the job ran from its start to now, or failing that (no start,
+// or a start "after" now: the system clock was set back) for as long as the solver says it did.
 void mark_done(sqlite::Database& database, const std::string& job_id, const nlohmann::json& result,
                std::optional<double> wall_time_s) {
     database
         .prepare("UPDATE jobs SET status = 'done', solver_version = ?2, error_text = NULL, "
                  "finished_at = " +
                  std::string(now_sql) +
-                 ", wall_time_s = COALESCE(?3, (julianday('now') - julianday(started_at)) * "
-                 "86400.0, ?4) WHERE id = ?1")
+                 ", wall_time_s = COALESCE(?3, CASE WHEN julianday('now') >= julianday(started_at)"
+                 " THEN (julianday('now') - julianday(started_at)) * 86400.0 END, ?4) "
+                 "WHERE id = ?1")
         .bind_all(job_id, result.at("solver_version").get<std::string>(), wall_time_s,
                   result.at("wall_time_s").get<double>())
         .run();
 }
 
 } // namespace
+
+std::span<const ResultColumn> result_columns() {
+    return columns_from_result;
+}
 
 std::string_view to_string(JobStatus status) {
     return status_names[static_cast<std::size_t>(status)];

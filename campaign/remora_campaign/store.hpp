@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -20,6 +21,19 @@ namespace remora::campaign {
 enum class JobStatus { pending, running, done, failed, timed_out };
 
 std::string_view to_string(JobStatus status);
+
+// What a results column holds; ingest refuses a result.json value of another kind.
+enum class ColumnKind { integer, real, text, boolean };
+
+// A column of the results table and where ingest finds its value in result.json.
+struct ResultColumn {
+    std::string_view name;
+    std::string_view pointer;
+    ColumnKind kind;
+};
+
+// The results table's columns taken from result.json, in table order.
+std::span<const ResultColumn> result_columns();
 JobStatus parse_job_status(std::string_view text); // throws std::invalid_argument
 
 // One job as a campaign sees it. add_jobs reads id, scene_json and coordinates_json;

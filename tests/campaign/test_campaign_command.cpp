@@ -22,32 +22,8 @@ namespace {
 
 using namespace remora::campaign_test;
 
-Outcome run(const std::string& arguments) {
-    return run_shell(campaign_binary + " " + arguments);
-}
-
-class CampaignCommand : public ::testing::Test {
+class CampaignCommand : public CampaignDirectory {
 protected:
-    void SetUp() override {
-        directory = fs::temp_directory_path() /
-                    ("remora-campaign-" + std::to_string(getpid()) + "-" +
-                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(directory);
-        fs::create_directories(directory);
-        database = directory / "remora.sqlite";
-        // A solver wrapper that counts its invocations and can be slowed down.
-        wrapper = directory / "solver";
-        std::ofstream(wrapper)
-            << "#!/bin/sh\n"
-            << "[ \"$1\" = --version ] && [ -n \"$REMORA_TEST_SOLVER_VERSION\" ] "
-            << "&& echo \"$REMORA_TEST_SOLVER_VERSION\" && exit 0\n"
-            << "[ \"$1\" = run ] && echo x >> '" << (directory / "calls").string() << "'\n"
-            << "[ \"$1\" = run ] && sleep ${REMORA_TEST_SOLVER_DELAY:-0}\n"
-            << "exec '" << solver_binary << "' \"$@\"\n";
-        fs::permissions(wrapper, fs::perms::owner_all);
-    }
-    void TearDown() override { fs::remove_all(directory); }
-
     // `campaign run smoke.json` in the background.
     pid_t start_manager() const {
         const pid_t manager = fork();
@@ -59,23 +35,6 @@ protected:
         }
         return manager;
     }
-    std::string options() const {
-        return "--db '" + database.string() + "' --solver '" + wrapper.string() + "'";
-    }
-    long solver_calls() const {
-        std::ifstream calls(directory / "calls");
-        long count = 0;
-        for (std::string line; std::getline(calls, line);)
-            ++count;
-        return count;
-    }
-    void expect_sound(long jobs, long results) const {
-        EXPECT_EQ(scalar(database, "PRAGMA integrity_check"), "ok");
-        EXPECT_EQ(scalar(database, "SELECT COUNT(*) FROM jobs"), std::to_string(jobs));
-        EXPECT_EQ(scalar(database, "SELECT COUNT(*) FROM results"), std::to_string(results));
-    }
-
-    fs::path directory, database, wrapper;
 };
 
 TEST_F(CampaignCommand, RunsThenCachesWithoutCallingTheSolver) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <csignal>
 #include <fstream>
+#include <limits>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -231,6 +232,39 @@ TEST_F(StoreTest, RejectsCorruptResultsAndChangesNothing) {
     fs::remove(run / "result.json");
     expect_rejected(store, "the run did not finish");
     expect_untouched(store);
+}
+
+// Found by fuzz/result_ingest_fuzzer: the result schema leaves most drag fields untyped, and
+// ingest stored what came (text or an object's JSON in a REAL column, 2.5 as a count, an
+// integer beyond 2^63 wrapped to a negative number).
+TEST_F(StoreTest, RejectsResultValuesOfTheWrongKindForTheirColumn) {
+    Store store = store_with_jobs();
+    const nlohmann::json good = nlohmann::json::parse(read_text(run / "result.json"));
+    const auto with = [&](const std::string& pointer, const nlohmann::json& value,
+                          const std::string& expected) {
+        nlohmann::json edited = good;
+        edited[nlohmann::json::json_pointer(pointer)] = value;
+        write_text(run / "result.json", edited.dump());
+        expect_rejected(store, expected);
+        expect_untouched(store);
+    };
+    with("/drag/mach", "fast",
+         "result.json: /drag/mach is \"fast\", not a number (results "
+         "column mach)");
+    with("/drag/h_hot", {{"a", 1}}, "/drag/h_hot is {\"a\":1}, not a number");
+    with("/drag/remoras/max", 2.5, "/drag/remoras/max is 2.5, not an integer");
+    with("/drag/remoras/max", std::numeric_limits<std::uint64_t>::max(),
+         "/drag/remoras/max is 18446744073709551615, not an integer that fits in 64 bits");
+    with("/drag/fit/physical", 1, "/drag/fit/physical is 1, not true or false");
+
+    nlohmann::json huge = good;
+    huge["drag"]["mach"] = std::numeric_limits<std::uint64_t>::max();
+    huge["drag"]["remoras"]["max"] = 7.0;
+    write_text(run / "result.json", huge.dump());
+    store.ingest("a", run, m1_version);
+    const auto row = store.query("SELECT mach, remoras_max FROM results").at(0);
+    EXPECT_DOUBLE_EQ(row["mach"].get<double>(), 18446744073709551615.0);
+    EXPECT_EQ(row["remoras_max"], 7);
 }
 
 TEST_F(StoreTest, RejectsAChecksumMismatch) {

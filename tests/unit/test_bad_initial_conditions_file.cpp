@@ -129,6 +129,22 @@ std::function<void(const fs::path&)> replace_dataset(std::string dataset_path,
     };
 }
 
+// Deletes the dataset and declares one of the given shape in its place without writing it: a few
+// bytes of file, whatever the shape.
+std::function<void(const fs::path&)> declare_unwritten(std::string dataset_path,
+                                                       std::vector<hsize_t> shape) {
+    return [=](const fs::path& file) {
+        remove_object(dataset_path)(file);
+        const hdf5::FileHandle handle = open_for_writing(file);
+        const hdf5::DataspaceHandle space(
+            H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr));
+        const hdf5::DatasetHandle dataset(H5Dcreate2(handle.get(), dataset_path.c_str(),
+                                                     H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                                                     H5P_DEFAULT, H5P_DEFAULT));
+        require_success(dataset.get(), file, "create " + dataset_path);
+    };
+}
+
 std::function<void(const fs::path&)> cut_to_fraction(double fraction) {
     return [=](const fs::path& file) {
         fs::resize_file(file, static_cast<std::uintmax_t>(fraction * fs::file_size(file)));
@@ -177,6 +193,14 @@ const std::vector<MalformedFile> malformed_files = {
      set_id(damaged, id_of(12)),
      {"/PartType0/ParticleIDs: particle 37 (id " + std::to_string(id_of(12)) +
       ") repeats the id of particle 12"}},
+    // Found by fuzz/ic_file_fuzzer: the reader allocated what the shape declared, 2^31
+    // particles for a 2 KB file, before reading a value.
+    {"coordinates_never_written",
+     declare_unwritten("PartType0/Coordinates", {hsize_t{1} << 31, 3}),
+     {"/PartType0/Coordinates: holds none of the data its shape 2147483648x3 declares"}},
+    {"velocities_never_written",
+     declare_unwritten("PartType0/Velocities", {particle_count, 3}),
+     {"/PartType0/Velocities: holds none of the data its shape 512x3 declares"}},
     {"position_nan",
      set_value("PartType0/Coordinates", 3 * damaged + 1, not_a_number),
      {"/PartType0/Coordinates: " + damaged_label() + " has y = nan; expected a finite value"}},
@@ -267,6 +291,48 @@ TEST_F(ScratchDirectory, UndamagedSnapshotRuns) {
     const testing::SolverOutcome outcome = testing::run_solver(
         {"run", write_scene_reading(file, scratch).string(), "--out", out.string(), "--quiet"});
     EXPECT_EQ(outcome.exit_code, 0) << outcome.error_output;
+}
+
+// Rewrites a dataset as chunked and deflate-compressed, as SWIFT and h5py often store data.
+void store_compressed(const fs::path& file, const std::string& dataset_path) {
+    const hdf5::FileHandle handle = open_for_writing(file);
+    hdf5::DatasetHandle dataset(H5Dopen2(handle.get(), dataset_path.c_str(), H5P_DEFAULT));
+    require_success(dataset.get(), file, "open " + dataset_path);
+    const hdf5::TypeHandle type(H5Dget_type(dataset.get()));
+    const hdf5::DataspaceHandle space(H5Dget_space(dataset.get()));
+    std::vector<unsigned char> bytes(
+        static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.get())) *
+        H5Tget_size(type.get()));
+    require_success(H5Dread(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()),
+                    file, "read " + dataset_path);
+    dataset.close();
+    require_success(H5Ldelete(handle.get(), dataset_path.c_str(), H5P_DEFAULT), file,
+                    "delete " + dataset_path);
+    std::vector<hsize_t> chunk(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space.get())));
+    H5Sget_simple_extent_dims(space.get(), chunk.data(), nullptr);
+    chunk[0] = 100; // 512 particles: the last chunk overhangs the extent
+    const hdf5::PropertyListHandle creation(H5Pcreate(H5P_DATASET_CREATE));
+    H5Pset_chunk(creation.get(), static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_deflate(creation.get(), 6);
+    const hdf5::DatasetHandle compressed(H5Dcreate2(handle.get(), dataset_path.c_str(), type.get(),
+                                                    space.get(), H5P_DEFAULT, creation.get(),
+                                                    H5P_DEFAULT));
+    require_success(compressed.get(), file, "create " + dataset_path);
+    require_success(
+        H5Dwrite(compressed.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()), file,
+        "write " + dataset_path);
+}
+
+// The check that every dataset is fully written must count chunks, not bytes: compressed data
+// takes fewer bytes than its extent, and HDF5's own space status calls it partly allocated.
+TEST_F(ScratchDirectory, CompressedChunkedSnapshotIsRead) {
+    write_valid_snapshot(file);
+    for (const char* name : {"Coordinates", "Velocities", "Masses", "InternalEnergy", "ParticleIDs",
+                             "SmoothingLength"})
+        store_compressed(file, std::string("PartType0/") + name);
+    const Particles particles = read_initial_conditions(file, load_scene(tiny_scene_file).box);
+    EXPECT_EQ(particles.size(), particle_count);
+    EXPECT_EQ(particles.ids()[damaged], id_of(damaged));
 }
 
 // Each case damages its own copy of one valid snapshot, written once for the suite.

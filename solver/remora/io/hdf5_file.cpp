@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -98,6 +99,43 @@ void Dataset::require_shape(const std::vector<hsize_t>& expected) const {
                                    ? "1-D dataset of " + std::to_string(expected[0]) + " values"
                                    : "dataset of shape " + describe_shape(expected);
     location_.fail("expected " + wanted + ", found shape " + describe_shape(actual));
+}
+
+// Chunked storage is counted in chunks: HDF5's space status compares stored bytes with the
+// extent's, so it calls a fully written compressed dataset "partly allocated". A virtual
+// dataset stores nothing of its own (its data lies in source datasets) and is not checked.
+void Dataset::require_stored() const {
+    const std::vector<hsize_t> extents = shape();
+    if (hdf5::element_count(extents) == 0) return;
+    const PropertyListHandle creation(
+        location_.check(H5Dget_create_plist(handle_.get()), "cannot read the storage layout"));
+    const H5D_layout_t layout = H5Pget_layout(creation.get());
+    if (layout == H5D_VIRTUAL) return;
+    hsize_t needed = 1, stored = 0;
+    if (layout == H5D_CHUNKED) {
+        std::vector<hsize_t> chunk(extents.size());
+        location_.check(H5Pget_chunk(creation.get(), static_cast<int>(chunk.size()), chunk.data()),
+                        "cannot read the chunk shape");
+        for (std::size_t axis = 0; axis < extents.size(); ++axis)
+            if (__builtin_mul_overflow(needed, (extents[axis] + chunk[axis] - 1) / chunk[axis],
+                                       &needed))
+                needed = std::numeric_limits<hsize_t>::max();
+        const DataspaceHandle space(
+            location_.check(H5Dget_space(handle_.get()), "cannot read the dataspace"));
+        location_.check(H5Dget_num_chunks(handle_.get(), space.get(), &stored),
+                        "cannot count the stored chunks");
+    } else {
+        H5D_space_status_t status = H5D_SPACE_STATUS_ERROR;
+        location_.check(H5Dget_space_status(handle_.get(), &status),
+                        "cannot read the storage status");
+        stored = status == H5D_SPACE_STATUS_ALLOCATED ? 1 : 0;
+    }
+    if (stored >= needed) return;
+    const std::string what = stored == 0 ? "none of the data"
+                                         : "only " + std::to_string(stored) + " of the " +
+                                               std::to_string(needed) + " chunks of data";
+    location_.fail("holds " + what + " its shape " + describe_shape(extents) +
+                   " declares: the dataset was not fully written");
 }
 
 std::vector<double> Dataset::read_doubles() const {

@@ -90,6 +90,11 @@ public:
     std::vector<hsize_t> shape() const;
     // Fails with "expected 1-D dataset of N values, found shape ..." or the N-D equivalent.
     void require_shape(const std::vector<hsize_t>& expected) const;
+    // Fails unless the file stores every element (every chunk, for chunked storage). The shape
+    // alone is only a claim: a dataset created and never (or only partly) written costs a few
+    // bytes of file whatever its shape, so a reader must check this before it allocates memory
+    // for that shape.
+    void require_stored() const;
 
     // Floating-point data of any precision, converted by HDF5 to double.
     std::vector<double> read_doubles() const;
