@@ -18,7 +18,7 @@ DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libhdf5-dev libfftw3-dev lib
 	nlohmann-json3-dev libsqlite3-dev libgtest-dev libbenchmark-dev libvalijson-dev \
 	libcli11-dev python3-h5py python3-numpy python3-matplotlib
 
-.PHONY: all deps configure build test bench vectorisation speed time-steps fuzz reproduce campaigns \
+.PHONY: all deps configure build test bench vectorisation speed time-steps estimators fuzz reproduce campaigns \
 	figures report clean
 
 all: build
@@ -52,10 +52,10 @@ endif
 bench: build
 	OMP_PROC_BIND=close $(BUILD_DIR)/bench/hydro_bench --benchmark_counters_tabular=true
 
-# libFuzzer (fuzz/README.md): each target replays the committed seed corpus plus the shipped
-# scenes, specs and fixtures, then fuzzes for FUZZ_SECONDS (0: replay only), or, with
-# FUZZ_RUNS=N, for N inputs from a fixed seed, the same every time (what CI runs). Clang builds
-# into build-fuzz/, where new inputs and crashes go.
+# libFuzzer (fuzz/README.md): each of the four targets replays the committed seed corpus (the
+# scene and campaign readers also the shipped scenes, specs and fixtures), then fuzzes for
+# FUZZ_SECONDS (0: replay only), or, with FUZZ_RUNS=N, for N inputs from a fixed seed, the same
+# every time (what CI runs). Clang builds into build-fuzz/, where new inputs and crashes go.
 FUZZ_SECONDS ?= 60
 FUZZ_BUILD := build-fuzz
 FUZZ_LENGTH = $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS) -seed=1,$(if $(filter 0,$(FUZZ_SECONDS)),\
@@ -66,12 +66,16 @@ fuzz: DEBIAN_PACKAGES += clang libclang-rt-14-dev libomp-dev
 fuzz: deps
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 		-DREMORA_FUZZ=ON -DREMORA_NATIVE=OFF
-	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target scene_fuzzer campaign_spec_fuzzer
-	mkdir -p $(FUZZ_BUILD)/crashes $(FUZZ_BUILD)/corpus/scene $(FUZZ_BUILD)/corpus/campaign
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target scene_fuzzer campaign_spec_fuzzer \
+		ic_file_fuzzer result_ingest_fuzzer
+	mkdir -p $(FUZZ_BUILD)/crashes $(addprefix $(FUZZ_BUILD)/corpus/,scene campaign ic_file result)
 	$(FUZZ_BUILD)/fuzz/scene_fuzzer $(FUZZ_OPTIONS) $(FUZZ_BUILD)/corpus/scene fuzz/corpus/scene \
 		solver/scenes tests/fixtures
 	$(FUZZ_BUILD)/fuzz/campaign_spec_fuzzer $(FUZZ_OPTIONS) $(FUZZ_BUILD)/corpus/campaign \
 		fuzz/corpus/campaign campaign/specs tests/fixtures/campaigns
+	$(FUZZ_BUILD)/fuzz/ic_file_fuzzer $(FUZZ_OPTIONS) $(FUZZ_BUILD)/corpus/ic_file fuzz/corpus/ic_file
+	$(FUZZ_BUILD)/fuzz/result_ingest_fuzzer $(FUZZ_OPTIONS) $(FUZZ_BUILD)/corpus/result \
+		fuzz/corpus/result
 
 # GCC's report of which loops of the step's hot files vectorised.
 vectorisation: build
@@ -142,6 +146,17 @@ time-steps: build
 	$(CAMPAIGN) --db $(TIME_STEPS_DATABASE) run time_steps_sod.json --quiet
 	$(PYTHON) results/scripts/time_steps_report.py --db $(TIME_STEPS_DATABASE) \
 		--out results/time_steps.md
+
+# R_eff by estimator and the spread of realisations (issue 9): the Table 2 x1 cells over seeds
+# (new glass and clump) and over clump positions in the same glass, into results/estimators/;
+# results/estimators.md from it.
+ESTIMATORS_DATABASE := results/estimators/remora.sqlite
+estimators: build
+	mkdir -p results/estimators
+	$(CAMPAIGN) --db $(ESTIMATORS_DATABASE) run table2.json --only 'n_hot_factor=[1]' --quiet
+	$(CAMPAIGN) --db $(ESTIMATORS_DATABASE) run clump_positions.json --quiet
+	$(PYTHON) results/scripts/estimators_report.py --db $(ESTIMATORS_DATABASE) \
+		--out results/estimators.md
 
 clean:
 	rm -rf $(BUILD_DIR)

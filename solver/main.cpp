@@ -1,8 +1,10 @@
-// solver: runs one SPH scene.
+// solver: runs one SPH scene, or writes its initial conditions for another code.
 //   solver run SCENE.json --out DIR [--quiet] [--overwrite] [--threads N]
+//   solver ic export SCENE.json --out FILE.hdf5 [--overwrite] [--threads N]
 // Exit codes: 0 done, 2 bad input (spec, files, output directory), 3 numerical failure,
-// 1 anything else.
+// 1 anything else (out of memory among them, said so).
 #include "remora/health.hpp"
+#include "remora/ic/export_initial_conditions.hpp"
 #include "remora/run.hpp"
 #include "remora/spec/scene_file.hpp"
 #include "remora/spec/schema.hpp"
@@ -13,7 +15,9 @@
 #include <omp.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <new>
 
 namespace {
 
@@ -55,6 +59,20 @@ int run_command(const std::string& scene_file, const remora::RunOptions& options
     return 0;
 }
 
+int export_command(const std::string& scene_file, const std::filesystem::path& out, bool overwrite,
+                   int threads) {
+    if (threads > 0) omp_set_num_threads(threads);
+    const remora::Scene scene = remora::load_scene(scene_file);
+    const std::filesystem::path directory = std::filesystem::absolute(out).parent_path();
+    if (!std::filesystem::is_directory(directory))
+        throw remora::SpecError(out.string() + ": no such directory " + directory.string());
+    if (std::filesystem::exists(out) && !overwrite)
+        throw remora::SpecError(out.string() + ": exists (--overwrite replaces it)");
+    const std::size_t count = remora::export_initial_conditions(scene, out);
+    std::printf("%s: %zu particles written to %s\n", scene.name.c_str(), count, out.c_str());
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -74,6 +92,18 @@ int main(int argc, char** argv) {
     run->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all)")
         ->check(CLI::PositiveNumber);
 
+    CLI::App* ic = app.add_subcommand("ic", "Initial conditions");
+    ic->require_subcommand(1);
+    std::filesystem::path export_file;
+    bool overwrite_export = false;
+    CLI::App* export_ic = ic->add_subcommand(
+        "export", "Write a scene's assembled initial conditions as GADGET/SWIFT-layout HDF5");
+    export_ic->add_option("scene", scene_file, "Scene JSON file")->required();
+    export_ic->add_option("--out", export_file, "The HDF5 file to write")->required();
+    export_ic->add_flag("--overwrite", overwrite_export, "Replace an existing file");
+    export_ic->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all)")
+        ->check(CLI::PositiveNumber);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& error) {
@@ -81,6 +111,7 @@ int main(int argc, char** argv) {
         return code == 0 ? 0 : exit_bad_input;
     }
     try {
+        if (*export_ic) return export_command(scene_file, export_file, overwrite_export, threads);
         return run_command(scene_file, options, threads);
     } catch (const remora::SpecError& error) {
         std::cerr << "error: " << error.what() << '\n';
@@ -88,6 +119,12 @@ int main(int argc, char** argv) {
     } catch (const remora::NumericalError& error) {
         std::cerr << "error: " << error.what() << '\n';
         return exit_numerical;
+    } catch (const std::bad_alloc&) {
+        // "std::bad_alloc" alone does not say that the limit was memory (the machine's, or one
+        // set for this process: ulimit -v, a campaign's memory_limit_mb).
+        std::cerr << "error: out of memory: the run needs more memory than this process may "
+                     "allocate\n";
+        return 1;
     } catch (const std::exception& error) {
         std::cerr << "error: " << error.what() << '\n';
         return 1;

@@ -5,6 +5,7 @@ Everything here reads the database (`campaign --db`) and the run directories bes
 (`<db dir>/runs/<job id>/run/`); nothing is typed in. Units: Mpc, km/s, Gyr, dyne, as the
 solver's result records.
 """
+import argparse
 import csv
 import json
 import math
@@ -43,6 +44,15 @@ class Run:
 
     def snapshot(self, index):
         return self.directory / self.result["snapshots"][index]
+
+
+def report_arguments(description):
+    """--db and --out, the two arguments of every report script."""
+    parser = argparse.ArgumentParser(description=description,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--db", required=True)
+    parser.add_argument("--out", required=True)
+    return parser.parse_args()
 
 
 def g(value, digits=3):

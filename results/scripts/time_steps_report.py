@@ -7,7 +7,6 @@ Campaigns read: time_steps (the Table 2 x1 cells, global against individual step
 seeds), time_steps_sedov and time_steps_sod. Every number is computed here from the runs'
 result records.
 """
-import argparse
 import math
 
 import numpy as np
@@ -112,10 +111,7 @@ READING = """## Reading the tables
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--db", required=True)
-    parser.add_argument("--out", required=True)
-    arguments = parser.parse_args()
+    arguments = study.report_arguments(__doc__)
     database = study.Database(arguments.db)
     drag, _ = drag_section(database)
     versions = sorted({run.solver_version for campaign in

@@ -107,6 +107,9 @@ const std::vector<BadScene> bad_scenes = {
     {"region_holds_no_particle", {"/initial_conditions/regions/0", "holds no particle"}},
     {"initial_conditions_file_missing",
      {"/initial_conditions/file", (fixture_directory / "missing.hdf5").string(), "no such file"}},
+    {"drag_medium_file_missing",
+     {"/initial_conditions/medium/file", (fixture_directory / "missing_medium.hdf5").string(),
+      "no such file"}},
     {"initial_conditions_file_not_hdf5",
      {"/initial_conditions/file", (fixture_directory / "not_hdf5.hdf5").string(),
       "not an HDF5 file"}},
@@ -143,6 +146,31 @@ TEST_F(SolverCommandLine, RunsValidTinyScene) {
         EXPECT_TRUE(fs::is_regular_file(out / name) && fs::file_size(out / name) > 0) << name;
     EXPECT_NE(read_text(out / "result.json").find("\"completed\""), std::string::npos);
     EXPECT_EQ(partial_siblings(out), std::vector<std::string>{});
+}
+
+// `solver ic export`: writes the file, then refuses to replace it without --overwrite, and
+// refuses a directory that does not exist, each with exit code 2 and the path.
+TEST_F(SolverCommandLine, IcExportWritesOnceAndNamesWhatItRefuses) {
+    const std::string scene = write_tiny_scene().string();
+    const fs::path file = scratch / "ics.hdf5";
+    SolverOutcome outcome = run_solver({"ic", "export", scene, "--out", file.string()});
+    ASSERT_EQ(outcome.exit_code, 0) << outcome.error_output;
+    ASSERT_TRUE(fs::is_regular_file(file));
+    const auto written = fs::last_write_time(file);
+    outcome = run_solver({"ic", "export", scene, "--out", file.string()});
+    EXPECT_EQ(outcome.exit_code, exit_bad_input);
+    EXPECT_NE(outcome.error_output.find(file.string() + ": exists"), std::string::npos)
+        << outcome.error_output;
+    EXPECT_EQ(fs::last_write_time(file), written);
+    outcome = run_solver({"ic", "export", scene, "--out", file.string(), "--overwrite"});
+    EXPECT_EQ(outcome.exit_code, 0) << outcome.error_output;
+    const fs::path nowhere = scratch / "no_such_directory" / "ics.hdf5";
+    outcome = run_solver({"ic", "export", scene, "--out", nowhere.string()});
+    EXPECT_EQ(outcome.exit_code, exit_bad_input);
+    EXPECT_NE(outcome.error_output.find("no such directory"), std::string::npos)
+        << outcome.error_output;
+    fs::remove(file);
+    EXPECT_EQ(entry_names(scratch), std::vector<std::string>{"tiny_box.json"});
 }
 
 TEST_F(SolverCommandLine, RejectsOutputWhoseParentDoesNotExist) {

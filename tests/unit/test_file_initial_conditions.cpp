@@ -1,13 +1,20 @@
 // A scene can start from an HDF5 file in the GADGET/SWIFT layout: a snapshot of one run,
 // read back as the initial conditions of another, continues the same evolution.
 #include "remora/ic/initial_conditions.hpp"
+#include "remora/io/hdf5_file.hpp"
+#include "remora/io/initial_conditions_file.hpp"
 #include "remora/io/snapshot.hpp"
 #include "remora/run.hpp"
 #include "remora/spec/scene_file.hpp"
+#include "remora/units.hpp"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace remora {
 namespace {
@@ -39,6 +46,94 @@ TEST(FileInitialConditions, SnapshotRestartsTheSameEvolution) {
             EXPECT_NEAR(a[field][i], b[field][i], 1e-5 * (std::abs(a[field][i]) + 1e-3))
                 << field_name(field) << " of particle " << a.ids()[i];
     }
+}
+
+// A small file in another code's layout: two particles, an energy dataset by name, and a Units
+// group when units are given (length, mass and time in cgs).
+struct ForeignFile {
+    std::vector<double> x, y, z, vx, mass, energy;
+    std::string energy_name;
+    std::optional<std::array<double, 3>> units;
+    std::vector<std::uint64_t> ids{7, 9};
+
+    void write(const std::filesystem::path& file) const {
+        hdf5::File output = hdf5::File::create(file);
+        if (units) {
+            hdf5::Group group = output.create_group("Units");
+            group.write_attribute("Unit length in cgs (U_L)", (*units)[0]);
+            group.write_attribute("Unit mass in cgs (U_M)", (*units)[1]);
+            group.write_attribute("Unit time in cgs (U_t)", (*units)[2]);
+        }
+        const std::vector<double> zero(x.size(), 0.0);
+        hdf5::Group gas = output.create_group("PartType0");
+        gas.write_vectors("Coordinates", x, y, z);
+        gas.write_vectors("Velocities", vx, zero, zero);
+        gas.write_doubles("Masses", mass);
+        gas.write_doubles(energy_name, energy);
+        gas.write_uint64("ParticleIDs", ids);
+        output.close();
+    }
+};
+
+// Another code's file: lengths in kpc, masses in Msun, velocities in km/s, temperatures
+// instead of internal energies. The reader converts through the Units group.
+TEST(FileInitialConditions, ConvertsFromTheFilesUnitsAndTakesTemperatures) {
+    const auto file = std::filesystem::temp_directory_path() / "remora_file_ic_units.hdf5";
+    const double kpc = units::centimetres_per_mpc / 1e3;
+    ForeignFile foreign{
+        {100.0, 900.0},  {200.0, 1100.0},
+        {300.0, 1500.0}, {10.0, -5.0},
+        {1.7e9, 2.0e9},  {1e4, 1e7},
+        "Temperature",   std::array{kpc, units::grams_per_msun, kpc / units::centimetres_per_km}};
+    foreign.write(file);
+    InitialConditionsReading reading;
+    reading.internal_units = units::snapshot_units(UnitSystemName::astro);
+    reading.energy_from_temperature = [](double kelvin) {
+        return units::internal_energy_from_temperature(kelvin, 0.6, 5.0 / 3.0);
+    };
+    const Particles particles = read_initial_conditions(file, Box{{2.0, 2.0, 2.0}, true}, reading);
+    std::filesystem::remove(file);
+    ASSERT_EQ(particles.size(), 2u);
+    for (std::size_t i = 0; i < 2; ++i) {
+        EXPECT_EQ(particles.ids()[i], foreign.ids[i]);
+        EXPECT_NEAR(particles[Field::position_x][i], 1e-3 * foreign.x[i], 1e-15);
+        EXPECT_NEAR(particles[Field::position_z][i], 1e-3 * foreign.z[i], 1e-15);
+        EXPECT_NEAR(particles[Field::velocity_x][i], foreign.vx[i], 1e-12);
+        EXPECT_NEAR(particles[Field::mass][i], 1e-10 * foreign.mass[i], 1e-25 * foreign.mass[i]);
+        const double expected_energy =
+            units::internal_energy_from_temperature(foreign.energy[i], 0.6, 5.0 / 3.0);
+        EXPECT_NEAR(particles[Field::internal_energy][i], expected_energy, 1e-12 * expected_energy);
+    }
+    // Without a temperature rule the file's missing InternalEnergy is an error that names it.
+    foreign.units.reset();
+    foreign.write(file);
+    try {
+        read_initial_conditions(file, Box{{2000.0, 2000.0, 2000.0}, true});
+        FAIL() << "expected an error naming InternalEnergy";
+    } catch (const std::runtime_error& error) {
+        EXPECT_NE(std::string(error.what()).find("InternalEnergy"), std::string::npos)
+            << error.what();
+    }
+    std::filesystem::remove(file);
+}
+
+// Found by fuzz/ic_file_fuzzer: values were checked before the Units group scaled them, so a
+// large unit took a finite coordinate to infinity and it was accepted.
+TEST(FileInitialConditions, ValuesThatTheUnitsOverflowAreRefused) {
+    const auto file = std::filesystem::temp_directory_path() / "remora_file_ic_overflow.hdf5";
+    const ForeignFile foreign{
+        {1e10, 1.0}, {1.0, 1.0}, {1.0, 1.0},       {1.0, 1.0},
+        {1.0, 1.0},  {1.0, 1.0}, "InternalEnergy", std::array{1e300, 1.0, 1e300}};
+    foreign.write(file);
+    try {
+        read_initial_conditions(file, Box{{1.0, 1.0, 1.0}, false});
+        FAIL() << "expected the overflowed coordinate to be refused";
+    } catch (const std::runtime_error& error) {
+        const std::string message = error.what();
+        EXPECT_NE(message.find("Coordinates"), std::string::npos) << message;
+        EXPECT_NE(message.find("finite value in the solver's units"), std::string::npos) << message;
+    }
+    std::filesystem::remove(file);
 }
 
 } // namespace

@@ -1,8 +1,11 @@
 #include "remora/ic/drag_scene.hpp"
 
+#include "remora/ic/phase_file.hpp"
 #include "remora/units.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace remora {
@@ -29,6 +32,47 @@ void append(Particles& particles, const Vector3& position, const Vector3& veloci
     particles[Field::phase][slot] = phase;
 }
 
+// The shift that puts a file clump's centre of mass at the scene's position, or none when it
+// is there to round-off already, so that a clump exported from a scene comes back bit for bit.
+// The file's coordinates are taken as one contiguous cloud, wherever it is centred.
+Vector3 placement_shift(const Particles& clump, const Vector3& centre, const Box& box) {
+    const auto& mass = clump[Field::mass];
+    const Field coordinates[] = {Field::position_x, Field::position_y, Field::position_z};
+    double total = 0.0;
+    Vector3 weighted{};
+    for (std::size_t i = 0; i < clump.size(); ++i) {
+        total += mass[i];
+        for (int a = 0; a < 3; ++a)
+            weighted[a] += mass[i] * clump[coordinates[a]][i];
+    }
+    Vector3 shift{};
+    for (int a = 0; a < 3; ++a) {
+        shift[a] = centre[a] - weighted[a] / total;
+        if (std::abs(shift[a]) <= 1e-12 * box.size[a]) shift[a] = 0.0;
+    }
+    return shift;
+}
+
+// The report a made clump gets from its relaxation, measured on a file clump as placed; its
+// central density is unknown before the first density sum.
+ClumpReport measure_placed_clump(const Particles& clump, const Vector3& centre, const Box& box) {
+    std::vector<double> radii;
+    double mean_h = 0.0;
+    for (std::size_t i = 0; i < clump.size(); ++i) {
+        radii.push_back(std::hypot(box.separation(clump[Field::position_x][i], centre[0], 0),
+                                   box.separation(clump[Field::position_y][i], centre[1], 1),
+                                   box.separation(clump[Field::position_z][i], centre[2], 2)));
+        mean_h += clump[Field::smoothing_length][i] / static_cast<double>(clump.size());
+    }
+    std::sort(radii.begin(), radii.end());
+    return {radii.back(), radii[radii.size() / 2], std::numeric_limits<double>::quiet_NaN(), mean_h,
+            0};
+}
+
+nlohmann::json file_or_null(const std::string& file) {
+    return file.empty() ? nlohmann::json() : nlohmann::json(file);
+}
+
 } // namespace
 
 nlohmann::json to_json(const DragSceneReport& report) {
@@ -47,58 +91,130 @@ nlohmann::json to_json(const DragSceneReport& report) {
             {"medium_particles", report.medium_particles},
             {"removed_medium_particles", report.removed_medium_particles},
             {"medium_particle_mass", report.medium_particle_mass},
-            {"medium_density", report.medium_density}};
+            {"medium_density", report.medium_density},
+            {"medium_file", file_or_null(report.medium_file)},
+            {"clump_file", file_or_null(report.clump_file)}};
 }
+
+namespace {
+
+// The glass scaled to the box, at rest, at the medium's temperature and density.
+Particles medium_from_glass(const Scene& scene, const DragInitialConditions& drag,
+                            DragSceneReport& made) {
+    const Glass glass =
+        cached_glass(drag.medium.particles, drag.medium.glass, scene.sph.neighbours);
+    made.glass = glass.quality;
+    made.medium_density = drag.medium.overdensity * units::critical_density(scene.units);
+    made.medium_particle_mass =
+        made.medium_density * scene.box.volume() / static_cast<double>(drag.medium.particles);
+    const double energy = units::internal_energy_from_temperature(
+        drag.medium.temperature, drag.mean_molecular_weight, scene.eos.gamma);
+    Particles medium;
+    for (const Field field : stored_fields)
+        medium.enable(field);
+    const double side = scene.box.size[0];
+    for (const Vector3& unit : glass.positions)
+        append(medium, {unit[0] * side, unit[1] * side, unit[2] * side}, {0.0, 0.0, 0.0},
+               made.medium_particle_mass, energy, 0.0, 0.0);
+    return medium;
+}
+
+// The file's medium as it is: positions, velocities, masses, energies and any smoothing
+// lengths.
+Particles medium_from_file(const Scene& scene, const DragInitialConditions& drag,
+                           DragSceneReport& made) {
+    Particles medium = read_phase(*drag.medium.file, scene, 0.0, "/initial_conditions/medium/file");
+    double mass = 0.0;
+    for (const double m : medium[Field::mass])
+        mass += m;
+    made.medium_density = mass / scene.box.volume();
+    made.medium_particle_mass = mass / static_cast<double>(medium.size());
+    made.medium_file = drag.medium.file->string();
+    return medium;
+}
+
+// The clump the scene makes and relaxes, or the file's, placed at its position with its
+// velocity and temperature.
+Particles placed_clump(const Scene& scene, const DragInitialConditions& drag,
+                       DragSceneReport& made) {
+    const Box& box = scene.box;
+    const double energy = units::internal_energy_from_temperature(
+        drag.clump.temperature, drag.mean_molecular_weight, scene.eos.gamma);
+    Particles placed;
+    for (const Field field : stored_fields)
+        placed.enable(field);
+    const Vector3& centre = drag.clump.position;
+    if (!drag.clump.file) {
+        const RelaxedClump clump = make_clump(scene, drag.clump, drag.mean_molecular_weight);
+        made.clump = clump.report;
+        const Particles& cold = clump.particles;
+        for (std::size_t i = 0; i < cold.size(); ++i)
+            append(placed,
+                   {box.wrap(centre[0] + cold[Field::position_x][i], 0),
+                    box.wrap(centre[1] + cold[Field::position_y][i], 1),
+                    box.wrap(centre[2] + cold[Field::position_z][i], 2)},
+                   drag.clump.velocity, cold[Field::mass][i], energy,
+                   cold[Field::smoothing_length][i], 1.0);
+        return placed;
+    }
+    const Particles cold =
+        read_phase(*drag.clump.file, scene, 1.0, "/initial_conditions/clump/file");
+    const Vector3 shift = placement_shift(cold, centre, box);
+    const bool has_h = cold.has(Field::smoothing_length);
+    for (std::size_t i = 0; i < cold.size(); ++i)
+        append(placed,
+               {box.wrap(cold[Field::position_x][i] + shift[0], 0),
+                box.wrap(cold[Field::position_y][i] + shift[1], 1),
+                box.wrap(cold[Field::position_z][i] + shift[2], 2)},
+               drag.clump.velocity, cold[Field::mass][i], energy,
+               has_h ? cold[Field::smoothing_length][i] : 0.0, 1.0);
+    made.clump = measure_placed_clump(placed, centre, box);
+    made.clump_file = drag.clump.file->string();
+    return placed;
+}
+
+} // namespace
 
 Particles assemble_drag_scene(const Scene& scene, DragSceneReport* report) {
     const auto& drag = std::get<DragInitialConditions>(scene.initial_conditions);
     const Box& box = scene.box;
     if (!box.periodic || box.size[0] != box.size[1] || box.size[0] != box.size[2])
         throw std::invalid_argument("the drag scene needs a periodic cubic box");
-    const double side = box.size[0];
-    const double gamma = scene.eos.gamma;
 
     DragSceneReport made;
-    const Glass glass =
-        cached_glass(drag.medium.particles, drag.medium.glass, scene.sph.neighbours);
-    made.glass = glass.quality;
-    const RelaxedClump clump = make_clump(scene, drag.clump, drag.mean_molecular_weight);
-    made.clump = clump.report;
-
-    made.medium_density = drag.medium.overdensity * units::critical_density(scene.units);
-    made.medium_particle_mass =
-        made.medium_density * box.volume() / static_cast<double>(drag.medium.particles);
-    const double medium_energy = units::internal_energy_from_temperature(
-        drag.medium.temperature, drag.mean_molecular_weight, gamma);
-    const double clump_energy = units::internal_energy_from_temperature(
-        drag.clump.temperature, drag.mean_molecular_weight, gamma);
+    const Particles medium = drag.medium.file ? medium_from_file(scene, drag, made)
+                                              : medium_from_glass(scene, drag, made);
+    const Particles clump = placed_clump(scene, drag, made);
 
     Particles particles;
     for (const Field field : stored_fields)
         particles.enable(field);
     const Vector3& centre = drag.clump.position;
-    for (const Vector3& unit_position : glass.positions) {
-        const Vector3 position{unit_position[0] * side, unit_position[1] * side,
-                               unit_position[2] * side};
+    const bool medium_has_h = medium.has(Field::smoothing_length);
+    for (std::size_t i = 0; i < medium.size(); ++i) {
+        const Vector3 position{medium[Field::position_x][i], medium[Field::position_y][i],
+                               medium[Field::position_z][i]};
         const double distance = std::hypot(box.separation(position[0], centre[0], 0),
                                            box.separation(position[1], centre[1], 1),
                                            box.separation(position[2], centre[2], 2));
-        if (distance < clump.report.radius) {
+        if (distance < made.clump.radius) {
             ++made.removed_medium_particles;
             continue;
         }
-        append(particles, position, {0.0, 0.0, 0.0}, made.medium_particle_mass, medium_energy, 0.0,
-               0.0);
+        append(particles, position,
+               {medium[Field::velocity_x][i], medium[Field::velocity_y][i],
+                medium[Field::velocity_z][i]},
+               medium[Field::mass][i], medium[Field::internal_energy][i],
+               medium_has_h ? medium[Field::smoothing_length][i] : 0.0, 0.0);
     }
     made.medium_particles = static_cast<long>(particles.size());
-    const Particles& cold = clump.particles;
-    for (std::size_t i = 0; i < cold.size(); ++i) {
-        const Vector3 position{box.wrap(centre[0] + cold[Field::position_x][i], 0),
-                               box.wrap(centre[1] + cold[Field::position_y][i], 1),
-                               box.wrap(centre[2] + cold[Field::position_z][i], 2)};
-        append(particles, position, drag.clump.velocity, cold[Field::mass][i], clump_energy,
-               cold[Field::smoothing_length][i], 1.0);
-    }
+    for (std::size_t i = 0; i < clump.size(); ++i)
+        append(
+            particles,
+            {clump[Field::position_x][i], clump[Field::position_y][i], clump[Field::position_z][i]},
+            {clump[Field::velocity_x][i], clump[Field::velocity_y][i], clump[Field::velocity_z][i]},
+            clump[Field::mass][i], clump[Field::internal_energy][i],
+            clump[Field::smoothing_length][i], 1.0);
     if (report) *report = made;
     return particles;
 }

@@ -1,7 +1,8 @@
 #pragma once
 // The study's scene assembled (brief, "The scene"): the medium from a cached glass scaled to
 // the box, the relaxed clump placed at its position with its velocity, and the medium
-// particles that overlap the clump removed.
+// particles that overlap the clump removed. Either part may come from an HDF5 file instead
+// (medium.file, clump.file; ic/phase_file.hpp).
 //
 // Overlap rule: a medium particle is removed when it lies closer to the clump's centre of
 // mass than the clump's outermost particle. The clump then sits in a cavity no larger than
@@ -13,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
+
 namespace remora {
 
 struct DragSceneReport {
@@ -22,6 +25,7 @@ struct DragSceneReport {
     long removed_medium_particles = 0;
     double medium_particle_mass = 0.0;
     double medium_density = 0.0;
+    std::string medium_file, clump_file; // where a part came from a file
 };
 
 // Internal units, as the scene.

@@ -4,6 +4,7 @@
 #include "remora/ic/regions.hpp"
 #include "remora/io/initial_conditions_file.hpp"
 #include "remora/spec/schema.hpp"
+#include "remora/units.hpp"
 
 namespace remora {
 
@@ -11,7 +12,9 @@ Particles assemble_initial_conditions(const Scene& scene, nlohmann::json* report
     if (const auto* file = std::get_if<FileInitialConditions>(&scene.initial_conditions)) {
         // A bad file is bad input, like a bad scene: the reader's message names the dataset.
         try {
-            return read_initial_conditions(file->file, scene.box);
+            InitialConditionsReading reading;
+            reading.internal_units = units::snapshot_units(scene.units);
+            return read_initial_conditions(file->file, scene.box, reading);
         } catch (const std::runtime_error& error) {
             throw SpecError(scene.source + ": at /initial_conditions/file: " + error.what());
         }

@@ -43,6 +43,14 @@ template <class T> void write(json& object, const char* key, const std::optional
     if (value) object[key] = *value;
 }
 
+void read_path(const json& object, const char* key, std::optional<std::filesystem::path>& target) {
+    if (object.contains(key)) target = object.at(key).get<std::string>();
+}
+
+void write_path(json& object, const char* key, const std::optional<std::filesystem::path>& value) {
+    if (value) object[key] = value->string();
+}
+
 Shape shape_from_json(const json& object) {
     if (object.at("type") == "sphere")
         return SphereShape{object.at("centre").get<Vector3>(), object.at("radius").get<double>()};
@@ -94,6 +102,7 @@ DragInitialConditions drag_from_json(const json& object) {
     DragInitialConditions drag;
     read(object, "mean_molecular_weight", drag.mean_molecular_weight);
     const json& medium = section(object, "medium");
+    read_path(medium, "file", drag.medium.file);
     read(medium, "particles", drag.medium.particles);
     read(medium, "overdensity", drag.medium.overdensity);
     read(medium, "temperature", drag.medium.temperature);
@@ -102,6 +111,7 @@ DragInitialConditions drag_from_json(const json& object) {
     read(glass, "density_scatter", drag.medium.glass.density_scatter);
     read(glass, "max_steps", drag.medium.glass.max_steps);
     const json& clump = section(object, "clump");
+    read_path(clump, "file", drag.clump.file);
     read(clump, "particles", drag.clump.particles);
     read(clump, "particle_mass", drag.clump.particle_mass);
     read(clump, "temperature", drag.clump.temperature);
@@ -116,25 +126,28 @@ DragInitialConditions drag_from_json(const json& object) {
 json drag_to_json(const DragInitialConditions& drag) {
     const GlassConfig& glass = drag.medium.glass;
     const ClumpConfig& clump = drag.clump;
-    return {{"type", "drag"},
-            {"mean_molecular_weight", drag.mean_molecular_weight},
-            {"medium",
-             {{"particles", drag.medium.particles},
-              {"overdensity", drag.medium.overdensity},
-              {"temperature", drag.medium.temperature},
-              {"glass",
-               {{"seed", glass.seed},
-                {"density_scatter", glass.density_scatter},
-                {"max_steps", glass.max_steps}}}}},
-            {"clump",
-             {{"particles", clump.particles},
-              {"particle_mass", clump.particle_mass},
-              {"temperature", clump.temperature},
-              {"initial_radius", clump.initial_radius},
-              {"position", clump.position},
-              {"velocity", clump.velocity},
-              {"seed", clump.seed},
-              {"relaxation_time", clump.relaxation_time}}}};
+    json object = {{"type", "drag"},
+                   {"mean_molecular_weight", drag.mean_molecular_weight},
+                   {"medium",
+                    {{"particles", drag.medium.particles},
+                     {"overdensity", drag.medium.overdensity},
+                     {"temperature", drag.medium.temperature},
+                     {"glass",
+                      {{"seed", glass.seed},
+                       {"density_scatter", glass.density_scatter},
+                       {"max_steps", glass.max_steps}}}}},
+                   {"clump",
+                    {{"particles", clump.particles},
+                     {"particle_mass", clump.particle_mass},
+                     {"temperature", clump.temperature},
+                     {"initial_radius", clump.initial_radius},
+                     {"position", clump.position},
+                     {"velocity", clump.velocity},
+                     {"seed", clump.seed},
+                     {"relaxation_time", clump.relaxation_time}}}};
+    write_path(object["medium"], "file", drag.medium.file);
+    write_path(object["clump"], "file", clump.file);
+    return object;
 }
 
 InitialConditions initial_conditions_from_json(const json& object) {

@@ -109,6 +109,7 @@ struct GlassConfig {
 };
 
 struct MediumConfig {
+    std::optional<std::filesystem::path> file; // instead of the glass; see the schema
     long particles = 13000;
     double overdensity = 10.0; // rho / rho_crit
     double temperature = 1e7;
@@ -116,6 +117,7 @@ struct MediumConfig {
 };
 
 struct ClumpConfig {
+    std::optional<std::filesystem::path> file; // instead of making one; see the schema
     long particles = 100;
     double particle_mass = 1.7e9; // Msun in astro units
     double temperature = 1e4;

@@ -54,9 +54,17 @@ Scene load_scene(const std::filesystem::path& file) {
     require_valid(document, "scene", file.string());
     Scene scene = document.get<Scene>();
     scene.source = file.string();
+    // Files the scene names are relative to the scene file's directory.
+    const std::filesystem::path directory = std::filesystem::absolute(file).parent_path();
+    auto resolve = [&](std::filesystem::path& named) {
+        if (named.is_relative()) named = directory / named;
+    };
     if (auto* from_file = std::get_if<FileInitialConditions>(&scene.initial_conditions))
-        if (from_file->file.is_relative())
-            from_file->file = std::filesystem::absolute(file).parent_path() / from_file->file;
+        resolve(from_file->file);
+    if (auto* drag = std::get_if<DragInitialConditions>(&scene.initial_conditions)) {
+        if (drag->medium.file) resolve(*drag->medium.file);
+        if (drag->clump.file) resolve(*drag->clump.file);
+    }
     check_scene(scene, file.string());
     return scene;
 }
