@@ -4,6 +4,9 @@
 #include "remora/spec/schema.hpp"
 #include "remora_campaign/canonical.hpp"
 
+#include <fstream>
+#include <iterator>
+
 namespace remora::campaign {
 
 namespace fs = std::filesystem;
@@ -16,6 +19,37 @@ nlohmann::json resolve_scene(const nlohmann::json& scene, const std::string& sou
     Scene resolved = scene.get<Scene>();
     check_scene(resolved, source);
     return nlohmann::json(resolved);
+}
+
+// The input files a scene reads (a file-based scene's, a drag scene's medium and clump), by
+// JSON pointer.
+std::vector<nlohmann::json::json_pointer> input_file_fields(const nlohmann::json& scene) {
+    std::vector<nlohmann::json::json_pointer> fields;
+    for (const char* pointer : {"/initial_conditions/file", "/initial_conditions/medium/file",
+                                "/initial_conditions/clump/file"})
+        if (scene.contains(nlohmann::json::json_pointer(pointer))) fields.emplace_back(pointer);
+    return fields;
+}
+
+// A job is its scene and what its input files hold (the model of Snakemake's rerun on changed
+// inputs): the id of a scene that reads files also hashes their bytes, so that a file edited
+// in place makes a new job. Scenes without files keep the id of their scene alone.
+std::string identify(const nlohmann::json& scene, const std::string& source) {
+    const auto fields = input_file_fields(scene);
+    if (fields.empty()) return job_id(scene);
+    nlohmann::json contents = nlohmann::json::object();
+    for (const auto& field : fields) {
+        const std::string file = scene.at(field).get<std::string>();
+        if (!fs::is_regular_file(file))
+            throw SpecError(source + ": at " + field.to_string() + ": " + file + ": no such file");
+        std::ifstream stream(file, std::ios::binary);
+        const std::string bytes{std::istreambuf_iterator<char>(stream),
+                                std::istreambuf_iterator<char>()};
+        if (stream.bad())
+            throw SpecError(source + ": at " + field.to_string() + ": cannot read " + file);
+        contents[file] = sha256_hex(bytes);
+    }
+    return job_id({{"scene", scene}, {"input_files", contents}});
 }
 
 } // namespace
@@ -90,7 +124,7 @@ std::vector<Job> expand_jobs(const CampaignSpec& spec) {
         const std::string source =
             spec.file.string() + " (grid point " + point.coordinates.dump() + ")";
         nlohmann::json scene = resolve_scene(point.scene, source);
-        jobs.push_back({job_id(scene), point.coordinates, std::move(scene)});
+        jobs.push_back({identify(scene, source), point.coordinates, std::move(scene)});
     }
     return jobs;
 }
