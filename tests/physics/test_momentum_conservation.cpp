@@ -69,12 +69,13 @@ double momentum_change_with_individual_steps(double courant) {
 TEST(MomentumConservation, IndividualStepsToTheIntegratorsErrorFallingWithTheStep) {
     const double coarse = momentum_change_with_individual_steps(0.3);
     const double fine = momentum_change_with_individual_steps(0.15);
-    // Measured 2026-12-12: 8.5e-4 at Courant 0.3, 2.4e-4 at 0.15, 1.1e-4 at 0.075: ratios
-    // 0.28 and 0.45, between second order (0.25) and first (0.5). The first-order part is
-    // expected: a particle in mid-step shows its neighbours the density and pressure of its
-    // last step's end (no prediction of rho or h, as in GADGET-2's simplest form). Bounds:
-    // 2.4 times the coarse figure, and a fall with the step.
-    EXPECT_LT(coarse, 2e-3);
+    // Measured 2026-12-12: 1.27e-3 at Courant 0.3, 3.8e-4 at 0.15, a ratio of 0.30 between
+    // second order (0.25) and first (0.5). (An earlier block rule gave 8.5e-4, 2.4e-4, and
+    // 1.1e-4 at 0.075: ratios 0.28, then 0.45.) The first-order part is expected: a particle in
+    // mid-step shows its neighbours the density and pressure of its last step's end (no
+    // prediction of rho or h, as in GADGET-2's simplest form). Bounds: twice the coarse
+    // figure, and a fall with the step.
+    EXPECT_LT(coarse, 2.5e-3);
     EXPECT_LT(fine, 0.6 * coarse);
 }
 
