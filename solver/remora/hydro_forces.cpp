@@ -89,7 +89,7 @@ std::uint64_t compute_hydro_forces(Particles& particles, const Box& box,
     const HydroArrays arrays = arrays_of(particles);
     const ViscosityParameters viscosity{scene.viscosity.alpha, scene.viscosity.beta,
                                         scene.viscosity.eta2};
-    return with_symmetrisation(scene.sph.symmetrisation, [&](auto policy) {
+    return with_force_kernel(scene.sph, [&](auto policy) {
         return accumulate<decltype(policy)>(arrays, active, box, neighbours, viscosity);
     });
 }

@@ -2,10 +2,15 @@
 // The hydro pair interaction, Eq. 6 of the brief, with Monaghan viscosity:
 //   dv_i/dt = -sum_j m_j (P_i/rho_i^2 + P_j/rho_j^2 + Pi_ij) grad_i W̄_ij
 //   du_i/dt =  sum_j m_j (P_i/rho_i^2 + Pi_ij/2) v_ij . grad_i W̄_ij
+// or, in the split form (SplitKernel), P_i/rho_i^2 grad_i W(h_i) + P_j/rho_j^2 grad_i W(h_j)
+// with Pi_ij on the mean gradient, and P_i/rho_i^2 grad_i W(h_i) in du_i/dt;
 //   Pi_ij = (-alpha c̄_ij mu_ij + beta mu_ij^2) / rhō_ij   when v_ij . r_ij < 0, else 0
 //   mu_ij = h_ij v_ij . r_ij / (r_ij^2 + eta^2),  eta^2 = eta2 h_ij^2.
 // The one-sided form (what i receives from j) sits beside the symmetric form (both at once),
 // as in SWIFT; tests check that they agree and that F_ij = -F_ji.
+#include "remora/kernel.hpp"
+#include "remora/symmetrisation.hpp"
+
 #include <cmath>
 
 namespace remora {
@@ -41,6 +46,8 @@ struct SymmetricPairResult {
 // The pieces both forms share.
 struct PairTerms {
     double gradient_over_r; // dW̄/dr / r, so grad_i W̄ = gradient_over_r * r_ij
+    // The split form's dW(r, h_i)/dr / r and dW(r, h_j)/dr / r; gradient_over_r their mean.
+    double own_gradient_over_r, other_gradient_over_r;
     double v_dot_r;
     double viscosity; // Pi_ij
     double mu;
@@ -55,6 +62,10 @@ inline PairTerms pair_terms(const PairGeometry& pair, const HydroSide& i, const 
     terms.gradient_over_r =
         r > 0.0 ? Symmetrisation::kernel_derivative(r, i.smoothing_length, j.smoothing_length) / r
                 : 0.0;
+    if constexpr (splits_pressure<Symmetrisation>) {
+        terms.own_gradient_over_r = r > 0.0 ? kernel::derivative(r, i.smoothing_length) / r : 0.0;
+        terms.other_gradient_over_r = r > 0.0 ? kernel::derivative(r, j.smoothing_length) / r : 0.0;
+    }
     terms.v_dot_r = pair.dvx * pair.dx + pair.dvy * pair.dy + pair.dvz * pair.dz;
     if (terms.v_dot_r < 0.0) {
         const double h_ij =
@@ -71,6 +82,28 @@ inline PairTerms pair_terms(const PairGeometry& pair, const HydroSide& i, const 
     return terms;
 }
 
+// The factor of m_j r_ij in i's acceleration (before the sign), the same for j with i and j
+// exchanged: its sums are commutative, so F_ij = -F_ji bit for bit.
+template <class Symmetrisation>
+inline double force_factor(const PairTerms& terms, double pressure_i, double pressure_j) {
+    if constexpr (splits_pressure<Symmetrisation>)
+        return (pressure_i * terms.own_gradient_over_r + pressure_j * terms.other_gradient_over_r) +
+               terms.viscosity * terms.gradient_over_r;
+    else
+        return (pressure_i + pressure_j + terms.viscosity) * terms.gradient_over_r;
+}
+
+// du/dt of the particle whose pressure term is own_pressure, per unit mass of the other.
+template <class Symmetrisation>
+inline double heating(const PairTerms& terms, double own_pressure, double own_gradient_over_r) {
+    if constexpr (splits_pressure<Symmetrisation>)
+        return (own_pressure * own_gradient_over_r +
+                0.5 * terms.viscosity * terms.gradient_over_r) *
+               terms.v_dot_r;
+    else
+        return (own_pressure + 0.5 * terms.viscosity) * (terms.gradient_over_r * terms.v_dot_r);
+}
+
 // What i receives from j.
 template <class Symmetrisation>
 inline PairResult interact_one_sided(const PairGeometry& pair, const HydroSide& i,
@@ -79,11 +112,10 @@ inline PairResult interact_one_sided(const PairGeometry& pair, const HydroSide& 
     const double pressure_i = i.pressure / (i.density * i.density);
     const double pressure_j = j.pressure / (j.density * j.density);
     // Same association of products as interact_symmetric, so both agree bit for bit.
-    const double common = (pressure_i + pressure_j + terms.viscosity) * terms.gradient_over_r;
-    const double work = terms.gradient_over_r * terms.v_dot_r;
-    const double momentum = -j.mass * common;
+    const double momentum = -j.mass * force_factor<Symmetrisation>(terms, pressure_i, pressure_j);
     return {momentum * pair.dx, momentum * pair.dy, momentum * pair.dz,
-            j.mass * (pressure_i + 0.5 * terms.viscosity) * work, std::abs(terms.mu)};
+            j.mass * heating<Symmetrisation>(terms, pressure_i, terms.own_gradient_over_r),
+            std::abs(terms.mu)};
 }
 
 // Both sides at once; the reverse geometry is the exact negation, so on_j equals
@@ -95,13 +127,14 @@ inline SymmetricPairResult interact_symmetric(const PairGeometry& pair, const Hy
     const PairTerms terms = pair_terms<Symmetrisation>(pair, i, j, viscosity);
     const double pressure_i = i.pressure / (i.density * i.density);
     const double pressure_j = j.pressure / (j.density * j.density);
-    const double common = (pressure_i + pressure_j + terms.viscosity) * terms.gradient_over_r;
-    const double work = terms.gradient_over_r * terms.v_dot_r;
+    const double common = force_factor<Symmetrisation>(terms, pressure_i, pressure_j);
     const double abs_mu = std::abs(terms.mu);
-    return {{-j.mass * common * pair.dx, -j.mass * common * pair.dy, -j.mass * common * pair.dz,
-             j.mass * (pressure_i + 0.5 * terms.viscosity) * work, abs_mu},
-            {i.mass * common * pair.dx, i.mass * common * pair.dy, i.mass * common * pair.dz,
-             i.mass * (pressure_j + 0.5 * terms.viscosity) * work, abs_mu}};
+    // -v_ij . r_ij = v_ji . r_ji: j's heating takes the same product.
+    return {
+        {-j.mass * common * pair.dx, -j.mass * common * pair.dy, -j.mass * common * pair.dz,
+         j.mass * heating<Symmetrisation>(terms, pressure_i, terms.own_gradient_over_r), abs_mu},
+        {i.mass * common * pair.dx, i.mass * common * pair.dy, i.mass * common * pair.dz,
+         i.mass * heating<Symmetrisation>(terms, pressure_j, terms.other_gradient_over_r), abs_mu}};
 }
 
 } // namespace remora

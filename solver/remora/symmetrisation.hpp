@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace remora {
 
@@ -49,6 +50,18 @@ struct KernelAverage {
     }
 };
 
+// The split force form of GADGET-2 and SWIFT (sph.force_form = split), without grad-h terms:
+// each pressure term takes its own particle's kernel, P_i/rho_i^2 grad W(h_i) +
+// P_j/rho_j^2 grad W(h_j); the viscosity takes the mean of the two gradients, as kernel
+// averaging does, and the arithmetic-mean h. Still antisymmetric in (i, j) bit for bit.
+struct SplitKernel : KernelAverage {
+    static constexpr bool split_pressure = true;
+};
+
+template <class Policy> inline constexpr bool splits_pressure = requires {
+    Policy::split_pressure;
+};
+
 // Calls visit(Policy{}) with the policy type for the runtime choice: the one switch, outside
 // every pair loop.
 template <class Visit> decltype(auto) with_symmetrisation(Symmetrisation choice, Visit&& visit) {
@@ -63,6 +76,12 @@ template <class Visit> decltype(auto) with_symmetrisation(Symmetrisation choice,
         return visit(KernelAverage{});
     }
     throw std::invalid_argument("unknown symmetrisation");
+}
+
+// The force loop's policy: the symmetrisation, or the split form.
+template <class Visit> decltype(auto) with_force_kernel(const SphConfig& sph, Visit&& visit) {
+    if (sph.force_form == ForceForm::split) return visit(SplitKernel{});
+    return with_symmetrisation(sph.symmetrisation, std::forward<Visit>(visit));
 }
 
 } // namespace remora

@@ -13,14 +13,9 @@
 namespace remora {
 namespace {
 
-class MomentumConservation
-    : public ::testing::TestWithParam<std::tuple<Symmetrisation, DensityForm>> {};
-
-TEST_P(MomentumConservation, ToRoundOffOverTwentySteps) {
-    Scene scene = testing::periodic_box_scene();
-    scene.sph.symmetrisation = std::get<0>(GetParam());
-    scene.sph.density_form = std::get<1>(GetParam());
-    scene.sph.neighbours = 40;
+// |P_after - P_before| / sum m|v| over twenty global steps of a random hot box with unequal
+// masses and varied smoothing lengths.
+double relative_momentum_change(const Scene& scene) {
     Simulation simulation(scene, testing::random_hot_particles(scene, 1500, 1.0, 42));
     const ConservedTotals before = conserved_totals(simulation.particles());
     for (int step = 0; step < 20; ++step)
@@ -29,11 +24,32 @@ TEST_P(MomentumConservation, ToRoundOffOverTwentySteps) {
     double change = 0.0;
     for (int a = 0; a < 3; ++a)
         change += std::pow(after.momentum[a] - before.momentum[a], 2);
-    const double relative = std::sqrt(change) / before.momentum_scale;
+    return std::sqrt(change) / before.momentum_scale;
+}
+
+class MomentumConservation
+    : public ::testing::TestWithParam<std::tuple<Symmetrisation, DensityForm>> {};
+
+TEST_P(MomentumConservation, ToRoundOffOverTwentySteps) {
+    Scene scene = testing::periodic_box_scene();
+    scene.sph.symmetrisation = std::get<0>(GetParam());
+    scene.sph.density_form = std::get<1>(GetParam());
+    scene.sph.neighbours = 40;
+    const double relative = relative_momentum_change(scene);
     RecordProperty("relative_momentum_change", std::to_string(relative));
     std::printf("%s/%s: |dP| / sum m|v| = %.3e\n", to_string(scene.sph.symmetrisation).c_str(),
                 scene.sph.density_form == DensityForm::gather ? "gather" : "symmetric", relative);
     // Round-off of ~1500 x 60 pair terms of O(1) each: well below 1e-12 of sum m|v|.
+    EXPECT_LT(relative, 1e-12);
+}
+
+// The split force form (GADGET-2's and SWIFT's) keeps F_ij = -F_ji too.
+TEST(MomentumConservation, SplitForceFormToRoundOffOverTwentySteps) {
+    Scene scene = testing::periodic_box_scene();
+    scene.sph.force_form = ForceForm::split;
+    scene.sph.neighbours = 40;
+    const double relative = relative_momentum_change(scene);
+    std::printf("split force form: |dP| / sum m|v| = %.3e\n", relative);
     EXPECT_LT(relative, 1e-12);
 }
 

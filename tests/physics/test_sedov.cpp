@@ -56,11 +56,9 @@ double momentum_change(const ConservedTotals& initial, const ConservedTotals& fi
     return std::sqrt(squared) / std::max(initial.momentum_scale, final.momentum_scale);
 }
 
-class Sedov : public ::testing::TestWithParam<TimeStepping> {};
-
-TEST_P(Sedov, ShockRadiusWithinFivePercentAndEnergyConserved) {
-    Scene scene = load_scene(REMORA_SOURCE_DIR "/solver/scenes/sedov.json");
-    scene.integrator.time_stepping = GetParam();
+// The shock radius within radius_tolerance at both snapshot times, energy to 1e-3, momentum
+// to 1e-13.
+void check_sedov(const Scene& scene, double radius_tolerance) {
     const auto& ic = std::get<RegionsInitialConditions>(scene.initial_conditions);
     const analytic::SedovSolution exact(ic.point_energy->energy, ic.regions[0].density,
                                         scene.eos.gamma);
@@ -74,7 +72,7 @@ TEST_P(Sedov, ShockRadiusWithinFivePercentAndEnergyConserved) {
         const double expected = exact.shock_radius(state.time());
         std::printf("Sedov t = %.3f: shock radius %.4f, similarity solution %.4f (%+.2f%%)\n",
                     state.time(), measured, expected, 100.0 * (measured / expected - 1.0));
-        EXPECT_NEAR(measured / expected, 1.0, 0.05) << "t = " << state.time();
+        EXPECT_NEAR(measured / expected, 1.0, radius_tolerance) << "t = " << state.time();
         ++checked;
     });
     EXPECT_EQ(checked, 2);
@@ -90,6 +88,25 @@ TEST_P(Sedov, ShockRadiusWithinFivePercentAndEnergyConserved) {
     // individual steps a pair's two kicks fall at different times. Measured: 6.9e-16 global,
     // 1.7e-16 individual, of sum m|v|; the bound allows 100 times that.
     EXPECT_LT(momentum_change(initial, final), 1e-13);
+}
+
+class Sedov : public ::testing::TestWithParam<TimeStepping> {};
+
+TEST_P(Sedov, ShockRadiusWithinFivePercentAndEnergyConserved) {
+    Scene scene = load_scene(REMORA_SOURCE_DIR "/solver/scenes/sedov.json");
+    scene.integrator.time_stepping = GetParam();
+    check_sedov(scene, 0.05);
+}
+
+// The split force form (sph.force_form) at its own stated tolerance. Measured 2026-12-12: the
+// front runs ahead of the similarity solution by +4.63% at t = 0.03 and +5.36% at 0.05 (the
+// symmetrised form: +0.77%, +1.73%), energy drift 6.6e-4, momentum 8.0e-16. Without grad-h
+// terms the split form is not the one a Lagrangian gives, and the blast's steep h gradient is
+// where that shows. Tolerance: 7% on the radius; energy and momentum as for the others.
+TEST(SedovSplitForceForm, ShockRadiusWithinSevenPercentAndEnergyConserved) {
+    Scene scene = load_scene(REMORA_SOURCE_DIR "/solver/scenes/sedov.json");
+    scene.sph.force_form = ForceForm::split;
+    check_sedov(scene, 0.07);
 }
 
 INSTANTIATE_TEST_SUITE_P(TimeSteps, Sedov,

@@ -29,10 +29,12 @@ struct SodErrors {
 // Lattice spacing of the dense side in units of the tube's cross-section 0.25 / cells;
 // N_SPH as in sod.json unless given.
 SodErrors run_sod(int dense_cells_across, std::optional<double> neighbours = std::nullopt,
-                  TimeStepping stepping = TimeStepping::global) {
+                  TimeStepping stepping = TimeStepping::global,
+                  ForceForm force_form = ForceForm::symmetrised) {
     Scene scene = load_scene(REMORA_SOURCE_DIR "/solver/scenes/sod.json");
     if (neighbours) scene.sph.neighbours = *neighbours;
     scene.integrator.time_stepping = stepping;
+    scene.sph.force_form = force_form;
     const double spacing = 0.25 / dense_cells_across;
     std::get<RegionsInitialConditions>(scene.initial_conditions).particle_mass =
         std::pow(spacing, 3);
@@ -63,15 +65,38 @@ SodErrors run_sod(int dense_cells_across, std::optional<double> neighbours = std
     errors.star_pressure /= static_cast<double>(star_particles);
     errors.energy_drift =
         std::abs(final.total_energy() - initial.total_energy()) / initial.total_energy();
-    std::printf("Sod, N_SPH %g, %d dense cells across (%zu particles), %s steps: L1 rho %.4e, "
+    std::printf("Sod, N_SPH %g, %d dense cells across (%zu particles), %s steps, %s forces: "
+                "L1 rho %.4e, "
                 "v %.4e, P %.4e; energy drift %.2e; star-state P %.4f (exact %.4f); %ld steps, "
                 "%.3g particle updates\n",
                 scene.sph.neighbours, dense_cells_across, particles.size(),
-                stepping == TimeStepping::global ? "global" : "individual", errors.density,
+                stepping == TimeStepping::global ? "global" : "individual",
+                force_form == ForceForm::split ? "split" : "symmetrised", errors.density,
                 errors.velocity, errors.pressure, errors.energy_drift, errors.star_pressure,
                 exact.star_pressure(), simulation.steps(),
                 static_cast<double>(simulation.particle_updates()));
     return errors;
+}
+
+struct L1Bounds {
+    double density, velocity, pressure;
+};
+
+// Both resolutions within their bounds, every error falling with resolution, and total energy
+// to 1e-4: the leapfrog conserves it to O(dt^2), and 1e-4 is 4x the largest measured drift.
+void expect_convergence(const SodErrors& low, const SodErrors& high, const L1Bounds& low_bounds,
+                        const L1Bounds& high_bounds) {
+    EXPECT_LT(low.density, low_bounds.density);
+    EXPECT_LT(low.velocity, low_bounds.velocity);
+    EXPECT_LT(low.pressure, low_bounds.pressure);
+    EXPECT_LT(high.density, high_bounds.density);
+    EXPECT_LT(high.velocity, high_bounds.velocity);
+    EXPECT_LT(high.pressure, high_bounds.pressure);
+    EXPECT_LT(high.density, low.density);
+    EXPECT_LT(high.velocity, low.velocity);
+    EXPECT_LT(high.pressure, low.pressure);
+    EXPECT_LT(low.energy_drift, 1e-4);
+    EXPECT_LT(high.energy_drift, 1e-4);
 }
 
 // One test per stepping, so that each resolution runs once in it (ctest runs every test in its
@@ -83,20 +108,24 @@ TEST_P(Sod, ConvergesToExactSolutionAndConservesEnergy) {
     // 12 and 18 dense cells across, global steps): rho 1.60e-2 / 1.18e-2, v 2.46e-2 /
     // 1.84e-2, P 2.15e-2 / 1.57e-2, energy drift 2.3e-5 / 1.5e-5. Individual steps must meet
     // the same.
-    const SodErrors low = run_sod(12, std::nullopt, GetParam());
-    const SodErrors high = run_sod(18, std::nullopt, GetParam());
-    EXPECT_LT(low.density, 2.0e-2);
-    EXPECT_LT(low.velocity, 3.1e-2);
-    EXPECT_LT(low.pressure, 2.7e-2);
-    EXPECT_LT(high.density, 1.5e-2);
-    EXPECT_LT(high.velocity, 2.3e-2);
-    EXPECT_LT(high.pressure, 2.0e-2);
-    EXPECT_LT(high.density, low.density);
-    EXPECT_LT(high.velocity, low.velocity);
-    EXPECT_LT(high.pressure, low.pressure);
-    // The leapfrog conserves total energy to O(dt^2); 4x the measured drift.
-    EXPECT_LT(low.energy_drift, 1e-4);
-    EXPECT_LT(high.energy_drift, 1e-4);
+    expect_convergence(run_sod(12, std::nullopt, GetParam()), run_sod(18, std::nullopt, GetParam()),
+                       {2.0e-2, 3.1e-2, 2.7e-2}, {1.5e-2, 2.3e-2, 2.0e-2});
+}
+
+INSTANTIATE_TEST_SUITE_P(TimeSteps, Sod,
+                         ::testing::Values(TimeStepping::global, TimeStepping::individual),
+                         [](const auto& info) {
+                             return info.param == TimeStepping::global ? "global" : "individual";
+                         });
+
+// The split force form (sph.force_form, GADGET-2's and SWIFT's) at its own tolerances:
+// 1.25 x the L1 errors of its convergence run (2026-12-12, 12 and 18 cells across): rho
+// 1.455e-2 / 1.068e-2, v 2.263e-2 / 1.718e-2, P 1.954e-2 / 1.418e-2, energy drift 2.3e-5 /
+// 1.5e-5 (each below the symmetrised form's).
+TEST(SodSplitForceForm, ConvergesToExactSolutionAndConservesEnergy) {
+    expect_convergence(run_sod(12, std::nullopt, TimeStepping::global, ForceForm::split),
+                       run_sod(18, std::nullopt, TimeStepping::global, ForceForm::split),
+                       {1.82e-2, 2.83e-2, 2.44e-2}, {1.34e-2, 2.15e-2, 1.77e-2});
 }
 
 // Why sod.json uses N_SPH = 100 (results/README.md): at the drag scene's N_SPH = 58 the
@@ -105,12 +134,6 @@ TEST_P(Sod, ConvergesToExactSolutionAndConservesEnergy) {
 // at 12 and 18 cells across, L1 rho 2.22e-2 and 2.26e-2. The test pins the bias's existence
 // (> 10%) and its resistance to resolution (L1 falls by < 10%), so that a scheme or IC change
 // that removes it shows here.
-INSTANTIATE_TEST_SUITE_P(TimeSteps, Sod,
-                         ::testing::Values(TimeStepping::global, TimeStepping::individual),
-                         [](const auto& info) {
-                             return info.param == TimeStepping::global ? "global" : "individual";
-                         });
-
 TEST(SodLatticeBias, FiftyEightNeighboursLeaveIt) {
     const SodErrors low = run_sod(12, 58.0);
     const SodErrors high = run_sod(18, 58.0);

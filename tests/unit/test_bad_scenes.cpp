@@ -87,6 +87,7 @@ const std::vector<BadScene> bad_scenes = {
     {"negative_particle_mass", {"at /initial_conditions/particle_mass: ", "greater than 0"}},
     {"zero_neighbours", {"at /sph/neighbours: ", "greater than or equal to 8"}},
     {"unknown_symmetrisation", {"at /sph/symmetrisation: ", "enum"}},
+    {"unknown_force_form", {"at /sph/force_form: ", "enum"}},
     {"unknown_top_level_key", {"at /: ", "'colour'"}},
     {"misspelt_neighbours", {"at /sph: ", "'neighbors'"}},
     {"trailing_comma", {"malformed JSON", "line 5"}},

@@ -13,7 +13,8 @@ namespace remora {
 namespace {
 
 template <class Policy> class PairSymmetry : public ::testing::Test {};
-using Policies = ::testing::Types<ArithmeticMean, GeometricMean, HarmonicMean, KernelAverage>;
+using Policies =
+    ::testing::Types<ArithmeticMean, GeometricMean, HarmonicMean, KernelAverage, SplitKernel>;
 TYPED_TEST_SUITE(PairSymmetry, Policies);
 
 struct RandomPair {

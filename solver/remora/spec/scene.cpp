@@ -10,6 +10,8 @@ NLOHMANN_JSON_SERIALIZE_ENUM(Symmetrisation, {{Symmetrisation::arithmetic, "arit
                                               {Symmetrisation::kernel_average, "kernel_average"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(DensityForm, {{DensityForm::gather, "gather"},
                                            {DensityForm::symmetric, "symmetric"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(ForceForm,
+                             {{ForceForm::symmetrised, "symmetrised"}, {ForceForm::split, "split"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(UnitSystemName,
                              {{UnitSystemName::code, "code"}, {UnitSystemName::astro, "astro"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(GravityType, {{GravityType::none, "none"},
@@ -211,6 +213,7 @@ void from_json(const json& object, Scene& scene) {
     read(sph, "neighbour_skin", scene.sph.neighbour_skin);
     read(sph, "density_form", scene.sph.density_form);
     read(sph, "symmetrisation", scene.sph.symmetrisation);
+    read(sph, "force_form", scene.sph.force_form);
 
     const json& viscosity = section(object, "viscosity");
     read(viscosity, "alpha", scene.viscosity.alpha);
@@ -280,7 +283,8 @@ void to_json(json& object, const Scene& scene) {
                      {"h_max_iterations", scene.sph.h_max_iterations},
                      {"neighbour_skin", scene.sph.neighbour_skin},
                      {"density_form", scene.sph.density_form},
-                     {"symmetrisation", scene.sph.symmetrisation}};
+                     {"symmetrisation", scene.sph.symmetrisation},
+                     {"force_form", scene.sph.force_form}};
     object["viscosity"] = {{"type", "monaghan"},
                            {"alpha", scene.viscosity.alpha},
                            {"beta", scene.viscosity.beta},

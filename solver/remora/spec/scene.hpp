@@ -21,6 +21,9 @@ using Vector3 = std::array<double, 3>;
 enum class UnitSystemName { code, astro };
 enum class Symmetrisation { arithmetic, geometric, harmonic, kernel_average };
 enum class DensityForm { gather, symmetric };
+// The pressure force's kernel: the study's symmetrised W̄_ij (sph.symmetrisation), or the split
+// form of GADGET-2 and SWIFT, P_i/rho_i^2 grad W(h_i) + P_j/rho_j^2 grad W(h_j).
+enum class ForceForm { symmetrised, split };
 
 struct EosConfig {
     double gamma = 5.0 / 3.0;
@@ -37,6 +40,7 @@ struct SphConfig {
     double neighbour_skin = 0.2;
     DensityForm density_form = DensityForm::gather;
     Symmetrisation symmetrisation = Symmetrisation::arithmetic;
+    ForceForm force_form = ForceForm::symmetrised;
 };
 
 struct ViscosityConfig {
