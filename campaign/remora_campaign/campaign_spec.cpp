@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <map>
 
 namespace remora::campaign {
 
@@ -33,13 +34,19 @@ std::vector<nlohmann::json::json_pointer> input_file_fields(const nlohmann::json
 
 // A job is its scene and what its input files hold (the model of Snakemake's rerun on changed
 // inputs): the id of a scene that reads files also hashes their bytes, so that a file edited
-// in place makes a new job. Scenes without files keep the id of their scene alone.
-std::string identify(const nlohmann::json& scene, const std::string& source) {
+// in place makes a new job. Scenes without files keep the id of their scene alone. Each file is
+// hashed once per expansion (digests, by path), however many grid points read it.
+std::string identify(const nlohmann::json& scene, const std::string& source,
+                     std::map<std::string, std::string>& digests) {
     const auto fields = input_file_fields(scene);
     if (fields.empty()) return job_id(scene);
     nlohmann::json contents = nlohmann::json::object();
     for (const auto& field : fields) {
         const std::string file = scene.at(field).get<std::string>();
+        if (const auto known = digests.find(file); known != digests.end()) {
+            contents[file] = known->second;
+            continue;
+        }
         if (!fs::is_regular_file(file))
             throw SpecError(source + ": at " + field.to_string() + ": " + file + ": no such file");
         std::ifstream stream(file, std::ios::binary);
@@ -47,7 +54,7 @@ std::string identify(const nlohmann::json& scene, const std::string& source) {
                                 std::istreambuf_iterator<char>()};
         if (stream.bad())
             throw SpecError(source + ": at " + field.to_string() + ": cannot read " + file);
-        contents[file] = sha256_hex(bytes);
+        contents[file] = digests[file] = sha256_hex(bytes);
     }
     return job_id({{"scene", scene}, {"input_files", contents}});
 }
@@ -119,12 +126,13 @@ std::vector<Job> expand_jobs(const CampaignSpec& spec) {
     } catch (const std::invalid_argument& error) {
         throw SpecError(spec.file.string() + ": at /axes: " + error.what());
     }
+    std::map<std::string, std::string> digests;
     std::vector<Job> jobs;
     for (const GridPoint& point : points) {
         const std::string source =
             spec.file.string() + " (grid point " + point.coordinates.dump() + ")";
         nlohmann::json scene = resolve_scene(point.scene, source);
-        jobs.push_back({identify(scene, source), point.coordinates, std::move(scene)});
+        jobs.push_back({identify(scene, source, digests), point.coordinates, std::move(scene)});
     }
     return jobs;
 }

@@ -4,7 +4,6 @@ computed here or in study.py from the runs; the prose around them is conditional
 
   report.py --db results/remora.sqlite --figures results/figures --out results/REPORT.md
 """
-import argparse
 import math
 import os
 from datetime import datetime, timezone
@@ -543,11 +542,7 @@ def scheme_section(report):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--db", required=True)
-    parser.add_argument("--figures", required=True)
-    parser.add_argument("--out", required=True)
-    arguments = parser.parse_args()
+    arguments = study.report_arguments(__doc__, "--figures")
     report = Report(study.Database(arguments.db), arguments.figures, arguments.out)
     header(report)
     disagreements = study_tables(report)

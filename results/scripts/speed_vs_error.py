@@ -8,7 +8,6 @@ Campaigns read: table2 and table3 at one seed (throughput, cost per job, cost ag
 speed_drag (R_eff of the Mach 1 cell against the reference settings) and speed_sod (L1 errors
 against the exact Riemann solution). Every number is computed here from the runs.
 """
-import argparse
 import json
 from datetime import datetime
 from pathlib import Path
@@ -212,11 +211,7 @@ def failures_section(database):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--db", required=True)
-    parser.add_argument("--out", required=True)
-    parser.add_argument("--figures", required=True)
-    arguments = parser.parse_args()
+    arguments = study.report_arguments(__doc__, "--figures")
     database = study.Database(arguments.db)
     figures = Path(arguments.figures)
     figures.mkdir(parents=True, exist_ok=True)

@@ -46,12 +46,13 @@ class Run:
         return self.directory / self.result["snapshots"][index]
 
 
-def report_arguments(description):
-    """--db and --out, the two arguments of every report script."""
+def report_arguments(description, *extra):
+    """--db and --out, the two arguments of every report script, and any extra ones (each
+    required, as "--figures")."""
     parser = argparse.ArgumentParser(description=description,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--db", required=True)
-    parser.add_argument("--out", required=True)
+    for name in ("--db", "--out", *extra):
+        parser.add_argument(name, required=True)
     return parser.parse_args()
 
 

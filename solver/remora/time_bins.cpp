@@ -8,11 +8,20 @@
 
 namespace remora {
 
-TimeBins::TimeBins(std::size_t count, int max_bin, int neighbour_bins)
-    : max_bin_(max_bin), neighbour_bins_(neighbour_bins), block_ticks_(std::int64_t{1} << max_bin),
-      now_(block_ticks_), start_(count, block_ticks_), end_(count, block_ticks_), bin_(count, 0) {
+namespace {
+
+// Checked before it sizes the block: a shift past the type's width is undefined.
+int checked_max_bin(int max_bin) {
     if (max_bin < 0 || max_bin > 30) throw std::invalid_argument("max_bin must lie in [0, 30]");
+    return max_bin;
 }
+
+} // namespace
+
+TimeBins::TimeBins(std::size_t count, int max_bin, int neighbour_bins)
+    : max_bin_(checked_max_bin(max_bin)), neighbour_bins_(neighbour_bins),
+      block_ticks_(std::int64_t{1} << max_bin_), now_(block_ticks_), start_(count, block_ticks_),
+      end_(count, block_ticks_), bin_(count, 0) {}
 
 void TimeBins::start_block(double dt_block) {
     if (!synchronised()) throw std::logic_error("a block starts only when the last has ended");
