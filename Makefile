@@ -18,8 +18,8 @@ DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libhdf5-dev libfftw3-dev lib
 	nlohmann-json3-dev libsqlite3-dev libgtest-dev libbenchmark-dev libvalijson-dev \
 	libcli11-dev python3-h5py python3-numpy python3-matplotlib
 
-.PHONY: all deps configure build test bench vectorisation speed time-steps estimators fuzz reproduce campaigns \
-	figures report clean
+.PHONY: all deps configure build test bench vectorisation speed time-steps estimators scheme-space fuzz \
+	reproduce campaigns figures report clean
 
 all: build
 
@@ -98,6 +98,7 @@ else
 RESULTS := results
 endif
 DATABASE := $(RESULTS)/remora.sqlite
+SCHEME_SPACE_DATABASE := results/scheme_space/remora.sqlite
 
 reproduce: build
 	@start=$$(date +%s); \
@@ -117,7 +118,7 @@ figures: deps
 
 report: deps
 	$(PYTHON) results/scripts/report.py --db $(DATABASE) --figures $(RESULTS)/figures \
-		--out $(RESULTS)/REPORT.md
+		--out $(RESULTS)/REPORT.md --scheme-db $(SCHEME_SPACE_DATABASE)
 ifdef QUICK
 	if [ -f results/remora.sqlite ]; then $(PYTHON) results/scripts/compare.py \
 		--full results/remora.sqlite --quick $(DATABASE) --out $(RESULTS)/COMPARISON.md; fi
@@ -157,6 +158,18 @@ estimators: build
 	$(CAMPAIGN) --db $(ESTIMATORS_DATABASE) run clump_positions.json --quiet
 	$(PYTHON) results/scripts/estimators_report.py --db $(ESTIMATORS_DATABASE) \
 		--out results/estimators.md
+
+# What sets the drag (issue 10): each scheme switch alone in the three x1 regimes at three clump
+# positions, the two most influential crossed, and the paper's 18 cells for the paper's default
+# and the combination closest to the paper, into results/scheme_space/; results/scheme_space.md
+# and its tornado chart from it (REPORT.md includes the same section).
+scheme-space: build
+	mkdir -p results/scheme_space
+	$(CAMPAIGN) --db $(SCHEME_SPACE_DATABASE) run scheme_space.json --quiet
+	$(CAMPAIGN) --db $(SCHEME_SPACE_DATABASE) run scheme_space_cross.json --quiet
+	$(CAMPAIGN) --db $(SCHEME_SPACE_DATABASE) run scheme_space_tables.json --quiet
+	$(PYTHON) results/scripts/scheme_space.py --db $(SCHEME_SPACE_DATABASE) \
+		--out results/scheme_space.md --figures results/figures
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -1,6 +1,7 @@
 include(GoogleTest)
 
-add_library(remora_test_support STATIC support/scenes.cpp support/solver_process.cpp)
+add_library(remora_test_support STATIC support/scenes.cpp support/scheme_variants.cpp
+            support/solver_process.cpp)
 target_include_directories(remora_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(remora_test_support PUBLIC remora_solver)
 # support/solver_process runs the solver binary of this build.

@@ -2,7 +2,11 @@
 """results/REPORT.md from the campaign database (`make report`): every number below is
 computed here or in study.py from the runs; the prose around them is conditional on them.
 
-  report.py --db results/remora.sqlite --figures results/figures --out results/REPORT.md
+  report.py --db results/remora.sqlite --figures results/figures --out results/REPORT.md \
+      --scheme-db results/scheme_space/remora.sqlite
+
+The section "What sets the drag" comes from the scheme-space database (`make scheme-space`,
+scheme_space.py), when it exists.
 """
 import math
 import os
@@ -11,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+import scheme_space
 import study
 from study import g, table
 
@@ -542,7 +547,7 @@ def scheme_section(report):
 
 
 def main():
-    arguments = study.report_arguments(__doc__, "--figures")
+    arguments = study.report_arguments(__doc__, "--figures", "--scheme-db")
     report = Report(study.Database(arguments.db), arguments.figures, arguments.out)
     header(report)
     disagreements = study_tables(report)
@@ -555,6 +560,13 @@ def main():
         remora_section(report, points)
         flow_figures(report, points)
     scheme_section(report)
+    if Path(arguments.scheme_db).exists():
+        for line in scheme_space.section(study.Database(arguments.scheme_db), arguments.figures,
+                                         arguments.out):
+            report.add(line)
+    else:
+        report.add("## What sets the drag\n")
+        report.add(f"*{arguments.scheme_db}: no such database (`make scheme-space`).*\n")
     report.add(f"\n*Generated {datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC.*")
     report.write()
 

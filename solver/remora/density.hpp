@@ -10,6 +10,8 @@
 #include "remora/particles.hpp"
 #include "remora/spec/scene.hpp"
 
+#include <optional>
+
 namespace remora {
 
 // The gather form as a kernel policy, alongside the symmetrisations.
@@ -20,10 +22,37 @@ struct GatherKernel {
 void compute_density(Particles& particles, const NeighbourList& neighbours, const SphConfig& sph,
                      const ActiveSet& active);
 
-// Fills velocity_divergence, velocity_curl and balsara_factor (Balsara 1995):
-//   f_i = |div v| / (|div v| + |curl v| + 1e-4 c_i / h_i).
-// Needs density and sound_speed.
-void compute_balsara_factor(Particles& particles, const Box& box, const NeighbourList& neighbours,
+// Pearce et al. (1999) in internal energies: a particle with u above hot_energy leaves
+// neighbours with u below cold_energy out of its density.
+struct PhaseDecoupling {
+    double hot_energy, cold_energy;
+};
+
+// The density with the decoupling applied when one is given.
+void compute_density(Particles& particles, const NeighbourList& neighbours, const SphConfig& sph,
+                     const ActiveSet& active, const std::optional<PhaseDecoupling>& decoupling);
+
+// Pressure-energy SPH's q_i = sum_j m_j u_j K_ij, with the density's kernel K_ij.
+void compute_energy_density(Particles& particles, const NeighbourList& neighbours,
+                            const SphConfig& sph, const ActiveSet& active);
+
+// The grad-h factors f_i = [1 + h_i/(3 sigma_i) d sigma_i/dh_i]^-1 of Springel & Hernquist
+// (2002), sigma_i the quantity the h rule holds at N_SPH / ((4 pi/3) (2h)^3): the mass density
+// under the mass rule, the number density under the count rule. 1 at the h floor.
+void compute_grad_h_factors(Particles& particles, const NeighbourList& neighbours,
+                            const SphConfig& sph, const ActiveSet& active);
+
+// Fills velocity_divergence and velocity_curl (gather form). Needs density.
+void compute_velocity_derivatives(Particles& particles, const Box& box,
+                                  const NeighbourList& neighbours, const ActiveSet& active);
+
+// balsara_factor (Balsara 1995), f_i = |div v| / (|div v| + |curl v| + 1e-4 c_i / h_i), from
+// the velocity derivatives and the sound speed.
+void compute_balsara_factor(Particles& particles, const ActiveSet& active);
+
+// The time-dependent alpha of viscosity.alpha_evolution (scene.hpp) for the active particles
+// at time: needs the velocity divergence and the sound speed.
+void update_viscosity_alpha(Particles& particles, const ViscosityConfig& viscosity, double time,
                             const ActiveSet& active);
 
 } // namespace remora

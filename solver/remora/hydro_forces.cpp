@@ -12,11 +12,19 @@ namespace {
 struct HydroArrays {
     const double *x, *y, *z, *vx, *vy, *vz, *mass, *h, *density, *pressure, *sound_speed;
     const double* balsara; // null when the switch is off
+    const double* alpha;   // per-particle alpha; null when alpha is constant
+    const double* internal_energy;
+    const double* grad_h_factor;  // null without grad-h terms
+    const double* energy_density; // null outside pressure-energy SPH
     double *ax, *ay, *az, *du, *max_mu;
+    double alpha_max;
 };
 
-HydroArrays arrays_of(Particles& particles) {
-    const bool balsara = particles.has(Field::balsara_factor);
+const double* optional_field(Particles& particles, Field field) {
+    return particles.has(field) ? particles.data(field) : nullptr;
+}
+
+HydroArrays arrays_of(Particles& particles, const Scene& scene) {
     return {particles.data(Field::position_x),
             particles.data(Field::position_y),
             particles.data(Field::position_z),
@@ -28,17 +36,30 @@ HydroArrays arrays_of(Particles& particles) {
             particles.data(Field::density),
             particles.data(Field::pressure),
             particles.data(Field::sound_speed),
-            balsara ? particles.data(Field::balsara_factor) : nullptr,
+            optional_field(particles, Field::balsara_factor),
+            optional_field(particles, Field::viscosity_alpha),
+            particles.data(Field::internal_energy),
+            optional_field(particles, Field::grad_h_factor),
+            optional_field(particles, Field::energy_density),
             particles.data(Field::acceleration_x),
             particles.data(Field::acceleration_y),
             particles.data(Field::acceleration_z),
             particles.data(Field::internal_energy_rate),
-            particles.data(Field::max_viscous_mu)};
+            particles.data(Field::max_viscous_mu),
+            scene.viscosity.alpha};
 }
 
 HydroSide side_of(const HydroArrays& a, std::size_t k) {
-    return {a.mass[k],     a.h[k],           a.density[k],
-            a.pressure[k], a.sound_speed[k], a.balsara ? a.balsara[k] : 1.0};
+    const double switch_factor = a.balsara ? a.balsara[k] : 1.0;
+    return {a.mass[k],
+            a.h[k],
+            a.density[k],
+            a.pressure[k],
+            a.sound_speed[k],
+            a.alpha ? switch_factor * (a.alpha[k] / a.alpha_max) : switch_factor,
+            a.internal_energy[k],
+            a.grad_h_factor ? a.grad_h_factor[k] : 1.0,
+            a.energy_density ? a.energy_density[k] : 0.0};
 }
 
 // Each particle gathers what its neighbours exert on it: no two threads write one particle.
@@ -46,7 +67,7 @@ HydroSide side_of(const HydroArrays& a, std::size_t k) {
 // when both particles of a pair are active.
 template <class Symmetrisation>
 std::uint64_t accumulate(const HydroArrays& a, const ActiveSet& active, const Box& box,
-                         const NeighbourList& neighbours, const ViscosityParameters& viscosity) {
+                         const NeighbourList& neighbours, const PairParameters& parameters) {
     std::uint64_t interactions = 0;
     const std::size_t count = active.size();
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : interactions)
@@ -64,7 +85,7 @@ std::uint64_t accumulate(const HydroArrays& a, const ActiveSet& active, const Bo
                                     a.vz[i] - a.vz[j],
                                     neighbours.distances[k]};
             const PairResult result =
-                interact_one_sided<Symmetrisation>(pair, self, side_of(a, j), viscosity);
+                interact_one_sided<Symmetrisation>(pair, self, side_of(a, j), parameters);
             ax += result.ax;
             ay += result.ay;
             az += result.az;
@@ -86,11 +107,15 @@ std::uint64_t accumulate(const HydroArrays& a, const ActiveSet& active, const Bo
 std::uint64_t compute_hydro_forces(Particles& particles, const Box& box,
                                    const NeighbourList& neighbours, const Scene& scene,
                                    const ActiveSet& active) {
-    const HydroArrays arrays = arrays_of(particles);
-    const ViscosityParameters viscosity{scene.viscosity.alpha, scene.viscosity.beta,
-                                        scene.viscosity.eta2};
+    const HydroArrays arrays = arrays_of(particles, scene);
+    const PairParameters parameters{
+        {scene.viscosity.alpha, scene.viscosity.beta, scene.viscosity.eta2,
+         scene.viscosity.type == ViscosityType::signal_velocity},
+        scene.sph.formulation == Formulation::pressure_energy,
+        scene.eos.gamma,
+        scene.sph.conduction.type == ConductionType::price2008 ? scene.sph.conduction.alpha : 0.0};
     return with_force_kernel(scene.sph, [&](auto policy) {
-        return accumulate<decltype(policy)>(arrays, active, box, neighbours, viscosity);
+        return accumulate<decltype(policy)>(arrays, active, box, neighbours, parameters);
     });
 }
 

@@ -4,8 +4,13 @@
 //   du_i/dt =  sum_j m_j (P_i/rho_i^2 + Pi_ij/2) v_ij . grad_i W̄_ij
 // or, in the split form (SplitKernel), P_i/rho_i^2 grad_i W(h_i) + P_j/rho_j^2 grad_i W(h_j)
 // with Pi_ij on the mean gradient, and P_i/rho_i^2 grad_i W(h_i) in du_i/dt;
-//   Pi_ij = (-alpha c̄_ij mu_ij + beta mu_ij^2) / rhō_ij   when v_ij . r_ij < 0, else 0
+//   Pi_ij = (-alpha c̄_ij mu_ij + beta mu_ij^2) / rhō_ij   when v_ij . r_ij < 0, else 0
 //   mu_ij = h_ij v_ij . r_ij / (r_ij^2 + eta^2),  eta^2 = eta2 h_ij^2.
+// The scheme switches change the pieces, not the shape:
+//   - each pressure term P_i/rho_i^2 carries the grad-h factor f_i (Springel & Hernquist 2002),
+//     or becomes (gamma - 1) u_i u_j / q_i in pressure-energy SPH (Saitoh & Makino 2013);
+//   - Pi_ij may be the signal-velocity form -(alpha/2) v_sig w_ij / rhō_ij (Monaghan 1997);
+//   - du_i/dt may gain Price's (2008) conduction, alpha_u v_u (u_i - u_j) / rhō_ij dW̄/dr.
 // The one-sided form (what i receives from j) sits beside the symmetric form (both at once),
 // as in SWIFT; tests check that they agree and that F_ij = -F_ji.
 #include "remora/kernel.hpp"
@@ -18,7 +23,10 @@ namespace remora {
 // What the pair function needs of one particle.
 struct HydroSide {
     double mass, smoothing_length, density, pressure, sound_speed;
-    double viscosity_factor; // Balsara factor, or 1
+    double viscosity_factor;      // Balsara factor times alpha_i / alpha, or 1
+    double internal_energy = 0.0; // for conduction and pressure-energy SPH
+    double grad_h_factor = 1.0;   // f_i, 1 without grad-h terms
+    double energy_density = 0.0;  // q_i, pressure-energy SPH only
 };
 
 // x_i - x_j and v_i - v_j, minimum-image, and r = |x_i - x_j| (the neighbour list has it).
@@ -30,6 +38,14 @@ struct PairGeometry {
 
 struct ViscosityParameters {
     double alpha, beta, eta2;
+    bool signal_velocity = false;
+};
+
+struct PairParameters {
+    ViscosityParameters viscosity;
+    bool pressure_energy = false;
+    double gamma = 5.0 / 3.0;
+    double conduction_alpha = 0.0; // 0: no conduction
 };
 
 struct PairResult {
@@ -49,15 +65,35 @@ struct PairTerms {
     // The split form's dW(r, h_i)/dr / r and dW(r, h_j)/dr / r; gradient_over_r their mean.
     double own_gradient_over_r, other_gradient_over_r;
     double v_dot_r;
-    double viscosity; // Pi_ij
-    double mu;
+    double viscosity;  // Pi_ij
+    double mu;         // mu_ij, or w_ij in the signal-velocity form
+    double conduction; // i's conductive heating per unit mass of j; j's is its negation
 };
+
+// Pi_ij for an approaching pair (v_ij . r_ij < 0); terms.mu is set for the Courant condition.
+template <class Symmetrisation>
+inline double viscous_pressure(const PairGeometry& pair, const HydroSide& i, const HydroSide& j,
+                               const ViscosityParameters& viscosity, PairTerms& terms) {
+    const double mean_density = 0.5 * (i.density + j.density);
+    const double switch_factor = 0.5 * (i.viscosity_factor + j.viscosity_factor);
+    if (viscosity.signal_velocity) {
+        const double w = terms.v_dot_r / pair.r; // r > 0 when the pair approaches
+        terms.mu = w;
+        const double signal_velocity = i.sound_speed + j.sound_speed - 3.0 * w;
+        return switch_factor * (-0.5 * viscosity.alpha * signal_velocity * w) / mean_density;
+    }
+    const double h_ij = Symmetrisation::smoothing_length(i.smoothing_length, j.smoothing_length);
+    terms.mu = h_ij * terms.v_dot_r / (pair.r * pair.r + viscosity.eta2 * h_ij * h_ij);
+    const double mean_sound_speed = 0.5 * (i.sound_speed + j.sound_speed);
+    return switch_factor *
+           (-viscosity.alpha * mean_sound_speed * terms.mu + viscosity.beta * terms.mu * terms.mu) /
+           mean_density;
+}
 
 template <class Symmetrisation>
 inline PairTerms pair_terms(const PairGeometry& pair, const HydroSide& i, const HydroSide& j,
-                            const ViscosityParameters& viscosity) {
+                            const PairParameters& parameters) {
     const double r = pair.r;
-    const double r_squared = r * r;
     PairTerms terms{};
     terms.gradient_over_r =
         r > 0.0 ? Symmetrisation::kernel_derivative(r, i.smoothing_length, j.smoothing_length) / r
@@ -67,19 +103,27 @@ inline PairTerms pair_terms(const PairGeometry& pair, const HydroSide& i, const 
         terms.other_gradient_over_r = r > 0.0 ? kernel::derivative(r, j.smoothing_length) / r : 0.0;
     }
     terms.v_dot_r = pair.dvx * pair.dx + pair.dvy * pair.dy + pair.dvz * pair.dz;
-    if (terms.v_dot_r < 0.0) {
-        const double h_ij =
-            Symmetrisation::smoothing_length(i.smoothing_length, j.smoothing_length);
-        terms.mu = h_ij * terms.v_dot_r / (r_squared + viscosity.eta2 * h_ij * h_ij);
-        const double mean_sound_speed = 0.5 * (i.sound_speed + j.sound_speed);
+    if (terms.v_dot_r < 0.0)
+        terms.viscosity = viscous_pressure<Symmetrisation>(pair, i, j, parameters.viscosity, terms);
+    if (parameters.conduction_alpha > 0.0) {
+        // Price (2008): |P_i - P_j| and u_i - u_j change sign exactly with the pair's order.
         const double mean_density = 0.5 * (i.density + j.density);
-        const double switch_factor = 0.5 * (i.viscosity_factor + j.viscosity_factor);
-        terms.viscosity = switch_factor *
-                          (-viscosity.alpha * mean_sound_speed * terms.mu +
-                           viscosity.beta * terms.mu * terms.mu) /
-                          mean_density;
+        const double signal_velocity = std::sqrt(std::abs(i.pressure - j.pressure) / mean_density);
+        terms.conduction = parameters.conduction_alpha * signal_velocity *
+                           (i.internal_energy - j.internal_energy) / mean_density *
+                           (terms.gradient_over_r * r);
     }
     return terms;
+}
+
+// P_i/rho_i^2 with its grad-h factor, or (gamma - 1) u_i u_j / q_i in pressure-energy SPH: the
+// same function gives j's term with the arguments exchanged, so the pair stays antisymmetric.
+inline double pressure_term(const HydroSide& own, const HydroSide& other,
+                            const PairParameters& parameters) {
+    if (parameters.pressure_energy)
+        return (parameters.gamma - 1.0) * own.internal_energy * other.internal_energy /
+               own.energy_density;
+    return own.grad_h_factor * own.pressure / (own.density * own.density);
 }
 
 // The factor of m_j r_ij in i's acceleration (before the sign), the same for j with i and j
@@ -94,27 +138,32 @@ inline double force_factor(const PairTerms& terms, double pressure_i, double pre
 }
 
 // du/dt of the particle whose pressure term is own_pressure, per unit mass of the other.
+// conduction is the particle's own conductive term (terms.conduction for i, its negation for j).
 template <class Symmetrisation>
-inline double heating(const PairTerms& terms, double own_pressure, double own_gradient_over_r) {
+inline double heating(const PairTerms& terms, double own_pressure, double own_gradient_over_r,
+                      double conduction) {
     if constexpr (splits_pressure<Symmetrisation>)
         return (own_pressure * own_gradient_over_r +
                 0.5 * terms.viscosity * terms.gradient_over_r) *
-               terms.v_dot_r;
+                   terms.v_dot_r +
+               conduction;
     else
-        return (own_pressure + 0.5 * terms.viscosity) * (terms.gradient_over_r * terms.v_dot_r);
+        return (own_pressure + 0.5 * terms.viscosity) * (terms.gradient_over_r * terms.v_dot_r) +
+               conduction;
 }
 
 // What i receives from j.
 template <class Symmetrisation>
 inline PairResult interact_one_sided(const PairGeometry& pair, const HydroSide& i,
-                                     const HydroSide& j, const ViscosityParameters& viscosity) {
-    const PairTerms terms = pair_terms<Symmetrisation>(pair, i, j, viscosity);
-    const double pressure_i = i.pressure / (i.density * i.density);
-    const double pressure_j = j.pressure / (j.density * j.density);
+                                     const HydroSide& j, const PairParameters& parameters) {
+    const PairTerms terms = pair_terms<Symmetrisation>(pair, i, j, parameters);
+    const double pressure_i = pressure_term(i, j, parameters);
+    const double pressure_j = pressure_term(j, i, parameters);
     // Same association of products as interact_symmetric, so both agree bit for bit.
     const double momentum = -j.mass * force_factor<Symmetrisation>(terms, pressure_i, pressure_j);
     return {momentum * pair.dx, momentum * pair.dy, momentum * pair.dz,
-            j.mass * heating<Symmetrisation>(terms, pressure_i, terms.own_gradient_over_r),
+            j.mass * heating<Symmetrisation>(terms, pressure_i, terms.own_gradient_over_r,
+                                             terms.conduction),
             std::abs(terms.mu)};
 }
 
@@ -123,18 +172,21 @@ inline PairResult interact_one_sided(const PairGeometry& pair, const HydroSide& 
 template <class Symmetrisation>
 inline SymmetricPairResult interact_symmetric(const PairGeometry& pair, const HydroSide& i,
                                               const HydroSide& j,
-                                              const ViscosityParameters& viscosity) {
-    const PairTerms terms = pair_terms<Symmetrisation>(pair, i, j, viscosity);
-    const double pressure_i = i.pressure / (i.density * i.density);
-    const double pressure_j = j.pressure / (j.density * j.density);
+                                              const PairParameters& parameters) {
+    const PairTerms terms = pair_terms<Symmetrisation>(pair, i, j, parameters);
+    const double pressure_i = pressure_term(i, j, parameters);
+    const double pressure_j = pressure_term(j, i, parameters);
     const double common = force_factor<Symmetrisation>(terms, pressure_i, pressure_j);
     const double abs_mu = std::abs(terms.mu);
     // -v_ij . r_ij = v_ji . r_ji: j's heating takes the same product.
-    return {
-        {-j.mass * common * pair.dx, -j.mass * common * pair.dy, -j.mass * common * pair.dz,
-         j.mass * heating<Symmetrisation>(terms, pressure_i, terms.own_gradient_over_r), abs_mu},
-        {i.mass * common * pair.dx, i.mass * common * pair.dy, i.mass * common * pair.dz,
-         i.mass * heating<Symmetrisation>(terms, pressure_j, terms.other_gradient_over_r), abs_mu}};
+    return {{-j.mass * common * pair.dx, -j.mass * common * pair.dy, -j.mass * common * pair.dz,
+             j.mass * heating<Symmetrisation>(terms, pressure_i, terms.own_gradient_over_r,
+                                              terms.conduction),
+             abs_mu},
+            {i.mass * common * pair.dx, i.mass * common * pair.dy, i.mass * common * pair.dz,
+             i.mass * heating<Symmetrisation>(terms, pressure_j, terms.other_gradient_over_r,
+                                              -terms.conduction),
+             abs_mu}};
 }
 
 } // namespace remora

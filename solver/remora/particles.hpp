@@ -33,36 +33,45 @@ enum class Field : std::size_t {
     balsara_factor,          // Balsara switch only
     phase,                   // drag scenes only: 0 for the medium, 1 for the clump
     initial_internal_energy, // drag scenes only: u at t = 0, for the heating of the medium
+    grad_h_factor,           // sph.grad_h only: f_i of Springel & Hernquist (2002)
+    energy_density,          // pressure-energy SPH only: q_i = sum_j m_j u_j W_ij
+    viscosity_alpha,         // time-dependent alpha only: each particle's alpha
+    previous_divergence,     // time-dependent alpha only: div v at the particle's last update
+    alpha_update_time,       // time-dependent alpha only: the time of that update
     count
 };
 
 inline constexpr std::size_t field_count = static_cast<std::size_t>(Field::count);
 
 // Name table, in the order of Field.
-inline constexpr std::array<std::string_view, field_count> field_names = {
-    "position_x",
-    "position_y",
-    "position_z",
-    "velocity_x",
-    "velocity_y",
-    "velocity_z",
-    "acceleration_x",
-    "acceleration_y",
-    "acceleration_z",
-    "mass",
-    "smoothing_length",
-    "density",
-    "internal_energy",
-    "internal_energy_rate",
-    "pressure",
-    "sound_speed",
-    "neighbour_count",
-    "max_viscous_mu",
-    "velocity_divergence",
-    "velocity_curl",
-    "balsara_factor",
-    "phase",
-    "initial_internal_energy"};
+inline constexpr std::array<std::string_view, field_count> field_names = {"position_x",
+                                                                          "position_y",
+                                                                          "position_z",
+                                                                          "velocity_x",
+                                                                          "velocity_y",
+                                                                          "velocity_z",
+                                                                          "acceleration_x",
+                                                                          "acceleration_y",
+                                                                          "acceleration_z",
+                                                                          "mass",
+                                                                          "smoothing_length",
+                                                                          "density",
+                                                                          "internal_energy",
+                                                                          "internal_energy_rate",
+                                                                          "pressure",
+                                                                          "sound_speed",
+                                                                          "neighbour_count",
+                                                                          "max_viscous_mu",
+                                                                          "velocity_divergence",
+                                                                          "velocity_curl",
+                                                                          "balsara_factor",
+                                                                          "phase",
+                                                                          "initial_internal_energy",
+                                                                          "grad_h_factor",
+                                                                          "energy_density",
+                                                                          "viscosity_alpha",
+                                                                          "previous_divergence",
+                                                                          "alpha_update_time"};
 
 constexpr std::string_view field_name(Field field) {
     return field_names[static_cast<std::size_t>(field)];

@@ -5,6 +5,7 @@
 #include "remora/health.hpp"
 #include "remora/hydro_forces.hpp"
 #include "remora/smoothing_length.hpp"
+#include "remora/units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,9 +16,16 @@ namespace remora {
 
 std::vector<Field> fields_for(const Scene& scene) {
     std::vector<Field> fields = hydro_fields();
-    if (scene.viscosity.balsara)
-        fields.insert(fields.end(),
-                      {Field::velocity_divergence, Field::velocity_curl, Field::balsara_factor});
+    const bool evolving_alpha = scene.viscosity.alpha_evolution.type != AlphaEvolution::constant;
+    if (scene.viscosity.balsara || evolving_alpha)
+        fields.insert(fields.end(), {Field::velocity_divergence, Field::velocity_curl});
+    if (scene.viscosity.balsara) fields.push_back(Field::balsara_factor);
+    if (evolving_alpha)
+        fields.insert(fields.end(), {Field::viscosity_alpha, Field::previous_divergence,
+                                     Field::alpha_update_time});
+    if (scene.sph.grad_h) fields.push_back(Field::grad_h_factor);
+    if (scene.sph.formulation == Formulation::pressure_energy)
+        fields.push_back(Field::energy_density);
     if (std::holds_alternative<DragInitialConditions>(scene.initial_conditions))
         fields.insert(fields.end(), {Field::phase, Field::initial_internal_energy});
     return fields;
@@ -27,6 +35,17 @@ namespace {
 
 int deepest_bin(const IntegratorConfig& integrator) {
     return integrator.time_stepping == TimeStepping::individual ? integrator.max_bin : 0;
+}
+
+std::optional<PhaseDecoupling> phase_decoupling(const Scene& scene) {
+    const auto* drag = std::get_if<DragInitialConditions>(&scene.initial_conditions);
+    const DecouplingConfig& decoupling = scene.sph.decoupling;
+    if (!drag || decoupling.type == DecouplingType::none) return std::nullopt;
+    auto energy = [&](double temperature) {
+        return units::internal_energy_from_temperature(temperature, drag->mean_molecular_weight,
+                                                       scene.eos.gamma);
+    };
+    return PhaseDecoupling{energy(decoupling.hot_temperature), energy(decoupling.cold_temperature)};
 }
 
 } // namespace
@@ -41,6 +60,8 @@ Simulation::Simulation(const Scene& scene, Particles particles)
     half_.resize(particles_.size());
     active_ = ActiveSet::all(particles_.size());
     gravity_ = gravity::GravityModule::create(scene_);
+    temperature_floor_ = TemperatureFloor::create(scene_);
+    decoupling_ = phase_decoupling(scene_);
     if (scene_.clump_mode == ClumpMode::constant_velocity)
         if (const auto* drag = std::get_if<DragInitialConditions>(&scene_.initial_conditions))
             forcing_.emplace(drag->clump.velocity);
@@ -85,11 +106,18 @@ void Simulation::rebuild_list() {
 void Simulation::compute_forces() {
     find_neighbours();
     if (scene_.collisionless_clump) remove_cross_phase_pairs(particles_, neighbours_);
-    compute_density(particles_, neighbours_, scene_.sph, active_);
+    const SphConfig& sph = scene_.sph;
+    compute_density(particles_, neighbours_, sph, active_, decoupling_);
+    if (sph.grad_h) compute_grad_h_factors(particles_, neighbours_, sph, active_);
+    if (sph.formulation == Formulation::pressure_energy)
+        compute_energy_density(particles_, neighbours_, sph, active_);
     // All particles: those in mid-step have predicted energies.
     apply_equation_of_state(particles_, scene_.eos);
-    if (scene_.viscosity.balsara)
-        compute_balsara_factor(particles_, scene_.box, neighbours_, active_);
+    if (particles_.has(Field::velocity_divergence))
+        compute_velocity_derivatives(particles_, scene_.box, neighbours_, active_);
+    if (scene_.viscosity.balsara) compute_balsara_factor(particles_, active_);
+    if (particles_.has(Field::viscosity_alpha))
+        update_viscosity_alpha(particles_, scene_.viscosity, time_, active_);
     pair_interactions_ +=
         compute_hydro_forces(particles_, scene_.box, neighbours_, scene_, active_);
     if (gravity_) gravity_->add_accelerations(particles_, active_);
@@ -148,6 +176,7 @@ double Simulation::advance() {
     active_.select(particles_.size(), [&](std::size_t i) { return bins_.ends_now(i); });
     compute_forces();
     close_steps(particles_, half_, bins_, active_);
+    if (temperature_floor_) temperature_floor_->apply(particles_, active_);
     if (forcing_) forcing_force_ = forcing_->apply(particles_, dt);
     check_particles(particles_, steps_, active_);
     return dt;

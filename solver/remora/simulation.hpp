@@ -2,6 +2,7 @@
 // The state of one run and the two things done to it: evaluate the hydro right-hand side, and
 // advance by kick-drift-kick steps (leapfrog.hpp), global or individual (time_bins.hpp).
 #include "remora/active_set.hpp"
+#include "remora/density.hpp"
 #include "remora/forcing.hpp"
 #include "remora/gravity/gravity_module.hpp"
 #include "remora/leapfrog.hpp"
@@ -9,6 +10,7 @@
 #include "remora/particles.hpp"
 #include "remora/spec/scene.hpp"
 #include "remora/step_assignment.hpp"
+#include "remora/thermal_floor.hpp"
 #include "remora/time_bins.hpp"
 #include "remora/timestep.hpp"
 #include "remora/verlet_list.hpp"
@@ -80,6 +82,8 @@ private:
     StepAssignment assignment_;
     std::unique_ptr<gravity::GravityModule> gravity_;
     std::optional<ConstantVelocityForcing> forcing_;
+    std::optional<TemperatureFloor> temperature_floor_;
+    std::optional<PhaseDecoupling> decoupling_;
     Vector3 forcing_force_{};
     ReorderScratch reorder_scratch_;
     double time_ = 0.0;

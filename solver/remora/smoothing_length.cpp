@@ -27,24 +27,53 @@ struct CountAndSlope {
     double slope = 0.0; // dN_i/dh
 };
 
-// Over the distances r_ij, self excluded (it adds w(0) = 1 and no slope). Branch-free, so
-// that the loop vectorises: every Newton step runs it once.
-CountAndSlope count_and_slope(std::span<const double> distances, double h) {
+// Over the distances r_ij, self excluded (it adds w(0) = 1 and no slope), each neighbour
+// weighted by m_j / m_i under the mass rule (weights empty under the count rule). Branch-free,
+// so that the loops vectorise: every Newton step runs one.
+CountAndSlope count_and_slope(std::span<const double> distances, std::span<const double> weights,
+                              double h) {
     const double inverse_h = 1.0 / h;
     const double* __restrict r = distances.data();
+    const double* __restrict weight = weights.data();
     double count = 1.0, slope = 0.0;
+    if (weights.empty()) {
 #pragma omp simd reduction(+ : count, slope)
-    for (std::size_t k = 0; k < distances.size(); ++k) {
-        const double q = r[k] * inverse_h;
-        count += kernel::shape_blended(q);
-        slope += kernel::shape_derivative_blended(q) * q;
+        for (std::size_t k = 0; k < distances.size(); ++k) {
+            const double q = r[k] * inverse_h;
+            count += kernel::shape_blended(q);
+            slope += kernel::shape_derivative_blended(q) * q;
+        }
+    } else {
+#pragma omp simd reduction(+ : count, slope)
+        for (std::size_t k = 0; k < distances.size(); ++k) {
+            const double q = r[k] * inverse_h;
+            count += weight[k] * kernel::shape_blended(q);
+            slope += weight[k] * kernel::shape_derivative_blended(q) * q;
+        }
     }
     return {count_factor * count, -count_factor * slope * inverse_h}; // d w(r/h)/dh
 }
 
-// Distances to every particle within radius of i but itself.
+// The masses, which only the mass rule reads (a scene's particles may have none otherwise).
+const double* masses_for(const Particles& particles, const SphConfig& config) {
+    return config.smoothing_length_rule == SmoothingLengthRule::mass ? particles.data(Field::mass)
+                                                                     : nullptr;
+}
+
+// The neighbours' weights m_j / m_i under the mass rule; left empty under the count rule.
+template <class Index>
+void collect_weights(const SphConfig& config, const double* mass, std::size_t i,
+                     std::span<const Index> indices, std::vector<double>& weights) {
+    weights.clear();
+    if (config.smoothing_length_rule != SmoothingLengthRule::mass) return;
+    for (const Index j : indices)
+        weights.push_back(mass[j] / mass[i]);
+}
+
+// Distances to every particle within radius of i but itself, and those particles.
 void collect_distances(const Particles& particles, const Box& box, const CellGrid& grid,
-                       std::size_t i, double radius, std::vector<double>& distances) {
+                       std::size_t i, double radius, std::vector<double>& distances,
+                       std::vector<std::uint32_t>& indices) {
     // Raw pointers: the push_back below could alias a vector's storage for the compiler.
     const double* __restrict x = particles.data(Field::position_x);
     const double* __restrict y = particles.data(Field::position_y);
@@ -52,13 +81,17 @@ void collect_distances(const Particles& particles, const Box& box, const CellGri
     const double xi = x[i], yi = y[i], zi = z[i];
     const double radius_squared = radius * radius;
     distances.clear();
+    indices.clear();
     grid.for_each_candidate(xi, yi, zi, radius, [&](std::uint32_t j) {
         if (j == i) return;
         const double dx = box.separation(xi, x[j], 0);
         const double dy = box.separation(yi, y[j], 1);
         const double dz = box.separation(zi, z[j], 2);
         const double r_squared = dx * dx + dy * dy + dz * dz;
-        if (r_squared < radius_squared) distances.push_back(std::sqrt(r_squared));
+        if (r_squared < radius_squared) {
+            distances.push_back(std::sqrt(r_squared));
+            indices.push_back(j);
+        }
     });
 }
 
@@ -70,14 +103,14 @@ enum class Outcome { converged, needs_wider_search, failed };
 
 // Root search on the collected distances. The count rises monotonically with h, so a
 // bisection bracket [low, high] safeguards every Newton step.
-Outcome solve_within(std::span<const double> distances, double h_limit, const SphConfig& config,
-                     double& h, int& iterations) {
+Outcome solve_within(std::span<const double> distances, std::span<const double> weights,
+                     double h_limit, const SphConfig& config, double& h, int& iterations) {
     const double tolerance = config.h_tolerance * config.neighbours;
     double low = 0.0, high = h_limit;
     bool bracketed_above = false; // has a count above the target been seen?
     h = std::clamp(h, config.h_min, h_limit);
     for (; iterations < config.h_max_iterations; ++iterations) {
-        const auto [count, slope] = count_and_slope(distances, h);
+        const auto [count, slope] = count_and_slope(distances, weights, h);
         const double residual = count - config.neighbours;
         if (std::abs(residual) <= tolerance) return Outcome::converged;
         if (residual > 0.0 && h <= config.h_min) {
@@ -103,12 +136,15 @@ enum class Failure { none, not_converged, too_wide };
 // counting on from the iterations already spent.
 Failure solve_wider(const Particles& particles, const Box& box, const CellGrid& grid,
                     const SphConfig& config, std::size_t i, double radius, double& h,
-                    int& iterations, std::vector<double>& distances) {
+                    int& iterations, std::vector<double>& distances, std::vector<double>& weights) {
+    thread_local std::vector<std::uint32_t> indices;
     for (;;) {
         if (radius >= grid.max_radius()) return Failure::too_wide;
         radius = std::min(1.5 * radius, grid.max_radius());
-        collect_distances(particles, box, grid, i, radius, distances);
-        const Outcome outcome = solve_within(distances, 0.5 * radius, config, h, iterations);
+        collect_distances(particles, box, grid, i, radius, distances, indices);
+        collect_weights<std::uint32_t>(config, masses_for(particles, config), i, indices, weights);
+        const Outcome outcome =
+            solve_within(distances, weights, 0.5 * radius, config, h, iterations);
         if (outcome == Outcome::converged) return Failure::none;
         if (outcome == Outcome::failed) return Failure::not_converged;
     }
@@ -137,6 +173,7 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
                                              const SphConfig& config, CellGrid& grid, long step,
                                              const ActiveSet& active) {
     auto& h = particles[Field::smoothing_length];
+    const double* mass = masses_for(particles, config);
     const std::size_t count = particles.size();
     const double guess = mean_density_guess(particles, box, config);
     for (auto& value : h)
@@ -158,16 +195,21 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
     for_each_particle_with_candidates(
         particles, box, grid, radius_of_cell, [&](std::uint32_t i, const CandidateBlock& block) {
             if (!active.contains(i)) return;
-            thread_local std::vector<double> distances; // reused, never shrunk
+            thread_local std::vector<double> distances, weights; // reused, never shrunk
+            thread_local std::vector<std::uint32_t> indices;
             const double radius = std::min(2.0 * search_margin * h[i], grid.max_radius());
             const double radius_squared = radius * radius;
             distances.clear();
+            indices.clear();
             for (std::size_t k = 0; k < block.index.size(); ++k)
-                if (block.distance_squared[k] < radius_squared && block.index[k] != i)
+                if (block.distance_squared[k] < radius_squared && block.index[k] != i) {
                     distances.push_back(std::sqrt(block.distance_squared[k]));
+                    indices.push_back(block.index[k]);
+                }
+            collect_weights<std::uint32_t>(config, mass, i, indices, weights);
             int iterations = 0;
             Failure outcome = Failure::none;
-            switch (solve_within(distances, 0.5 * radius, config, h[i], iterations)) {
+            switch (solve_within(distances, weights, 0.5 * radius, config, h[i], iterations)) {
             case Outcome::converged:
                 break;
             case Outcome::failed:
@@ -175,7 +217,7 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
                 break;
             case Outcome::needs_wider_search:
                 outcome = solve_wider(particles, box, grid, config, i, radius, h[i], iterations,
-                                      distances);
+                                      distances, weights);
             }
             for (int seen = max_iterations.load(); iterations > seen;)
                 max_iterations.compare_exchange_weak(seen, iterations);
@@ -197,6 +239,7 @@ bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const
     const double* __restrict y = particles.data(Field::position_y);
     const double* __restrict z = particles.data(Field::position_z);
     double* h = particles.data(Field::smoothing_length);
+    const double* mass = masses_for(particles, config);
     const NeighbourList& pairs = list.pairs();
     double* __restrict distance = list.distances();
     const std::size_t count = active.size();
@@ -212,9 +255,13 @@ bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const
             const double dz = box.separation(z[i], z[j], 2);
             distance[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
         }
+        thread_local std::vector<double> weights;
+        collect_weights<std::uint32_t>(config, mass, i, {pairs.indices.data() + begin, end - begin},
+                                       weights);
         int iterations = 0;
-        solved = solved && solve_within({distance + begin, distance + end}, 0.5 * list.reach(i),
-                                        config, h[i], iterations) == Outcome::converged;
+        solved =
+            solved && solve_within({distance + begin, distance + end}, weights, 0.5 * list.reach(i),
+                                   config, h[i], iterations) == Outcome::converged;
     }
     return solved;
 }

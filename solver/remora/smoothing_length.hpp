@@ -2,7 +2,9 @@
 // Smoothing lengths: each h_i is the root of the kernel-weighted neighbour count
 //   N_i(h) = (4 pi / 3) (2h)^3 sum_j W(r_ij, h) = N_SPH,
 // the smooth form of "N_SPH neighbours within 2h" (brief, "The SPH scheme"), with self
-// included, floored at h_min. The root is found by Newton steps safeguarded by bisection.
+// included, floored at h_min; or, under sph.smoothing_length_rule = mass, of its mass-weighted
+// form (4 pi / 3) (2h)^3 sum_j (m_j / m_i) W(r_ij, h) = N_SPH, i.e. (4 pi/3)(2h)^3 rho_i =
+// N_SPH m_i. The root is found by Newton steps safeguarded by bisection.
 #include "remora/active_set.hpp"
 #include "remora/box.hpp"
 #include "remora/neighbours.hpp"

@@ -44,7 +44,7 @@ TEST(ShippedSpecs, EachExpandsIntoItsGrid) {
                                                       {"speed_sod", 21},
                                                       {"time_steps", 18},
                                                       {"clump_positions", 9},
-                                                      {"scheme_space", 18},
+                                                      {"scheme_space", 162},
                                                       {"time_steps_sedov", 2},
                                                       {"time_steps_sod", 2},
                                                       {"smoke", 4}};

@@ -3,6 +3,7 @@
 #include "remora/diagnostics.hpp"
 #include "remora/simulation.hpp"
 #include "support/scenes.hpp"
+#include "support/scheme_variants.hpp"
 
 #include <gtest/gtest.h>
 
@@ -52,6 +53,30 @@ TEST(MomentumConservation, SplitForceFormToRoundOffOverTwentySteps) {
     std::printf("split force form: |dP| / sum m|v| = %.3e\n", relative);
     EXPECT_LT(relative, 1e-12);
 }
+
+// Issue 10's formulations keep F_ij = -F_ji too, and so does the mass-weighted h rule, which
+// this box's unequal masses exercise.
+class FormulationMomentum : public ::testing::TestWithParam<testing::SchemeVariant> {};
+
+TEST_P(FormulationMomentum, ToRoundOffOverTwentySteps) {
+    Scene scene = testing::periodic_box_scene();
+    scene.sph.neighbours = 40;
+    GetParam().apply(scene);
+    const double relative = relative_momentum_change(scene);
+    std::printf("%s: |dP| / sum m|v| = %.3e\n", GetParam().name.c_str(), relative);
+    EXPECT_LT(relative, 1e-12);
+}
+
+std::vector<testing::SchemeVariant> momentum_variants() {
+    std::vector<testing::SchemeVariant> variants = testing::single_phase_variants();
+    variants.push_back({"mass_rule", [](Scene& scene) {
+                            scene.sph.smoothing_length_rule = SmoothingLengthRule::mass;
+                        }});
+    return variants;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scheme, FormulationMomentum, ::testing::ValuesIn(momentum_variants()),
+                         [](const auto& info) { return testing::variant_name(info.param); });
 
 // With individual steps a pair's two kicks fall at different times, so momentum is conserved
 // to the integrator's error rather than to round-off; that error must fall with the step.

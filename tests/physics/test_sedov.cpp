@@ -7,12 +7,14 @@
 #include "remora/ic/initial_conditions.hpp"
 #include "remora/run.hpp"
 #include "remora/spec/scene_file.hpp"
+#include "support/scheme_variants.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <vector>
 
 namespace remora {
@@ -56,9 +58,9 @@ double momentum_change(const ConservedTotals& initial, const ConservedTotals& fi
     return std::sqrt(squared) / std::max(initial.momentum_scale, final.momentum_scale);
 }
 
-// The shock radius within radius_tolerance at both snapshot times, energy to 1e-3, momentum
-// to 1e-13.
-void check_sedov(const Scene& scene, double radius_tolerance) {
+// The shock radius within radius_tolerance at both snapshot times, energy to energy_tolerance,
+// momentum to 1e-13.
+void check_sedov(const Scene& scene, double radius_tolerance, double energy_tolerance = 1e-3) {
     const auto& ic = std::get<RegionsInitialConditions>(scene.initial_conditions);
     const analytic::SedovSolution exact(ic.point_energy->energy, ic.regions[0].density,
                                         scene.eos.gamma);
@@ -83,7 +85,7 @@ void check_sedov(const Scene& scene, double radius_tolerance) {
                 drift, momentum_change(initial, final), simulation.steps(),
                 static_cast<double>(simulation.particle_updates()));
     // Measured 2026-12-12: drift 5.3e-4 (global), 1.8e-4 (individual).
-    EXPECT_LT(drift, 1e-3);
+    EXPECT_LT(drift, energy_tolerance);
     // Pair forces cancel exactly when both particles are active, and only then: with
     // individual steps a pair's two kicks fall at different times. Measured: 6.9e-16 global,
     // 1.7e-16 individual, of sum m|v|; the bound allows 100 times that.
@@ -108,6 +110,44 @@ TEST(SedovSplitForceForm, ShockRadiusWithinSevenPercentAndEnergyConserved) {
     scene.sph.force_form = ForceForm::split;
     check_sedov(scene, 0.07);
 }
+
+// Issue 10's formulations, each at its own tolerances: on the radius, 1.25 x the larger error
+// of its run at t = 0.03 and 0.05 and never below the study's 5%; on energy, 1e-3 unless its
+// drift came within 1.5x of that. Measured 2026-12-12:
+//   split_grad_h            +3.55%, +4.00%; energy drift 6.8e-4 (the split form alone: +5.4%)
+//   signal_velocity_balsara -0.98%, -1.50%; 4.9e-4
+//   cullen_dehnen           +0.04%, +1.57%; 3.7e-4
+//   pressure_energy         -18.2%, -14.7%; 1.55e-3. The blast's energy sits in a few
+//     particles, and the pressure-energy force between a hot and a cold particle scales with
+//     u_i u_j / q, not with u_hot: the cold gas is pushed late, and the front catches up with
+//     time. A known weakness of the formulation at large energy contrasts (Hopkins 2013).
+//   conduction              +8.90%, +7.02%; 1.05e-3: conduction spreads the hot core, with no
+//     step limit of its own, so the leapfrog's energy error grows.
+struct SedovTolerance {
+    const char* name;
+    double radius, energy;
+};
+const SedovTolerance sedov_tolerances[] = {
+    {"split_grad_h", 0.05, 1e-3},  {"signal_velocity_balsara", 0.05, 1e-3},
+    {"cullen_dehnen", 0.05, 1e-3}, {"pressure_energy", 0.23, 2e-3},
+    {"conduction", 0.112, 1.5e-3},
+};
+
+class SedovFormulation : public ::testing::TestWithParam<testing::SchemeVariant> {};
+
+TEST_P(SedovFormulation, ShockRadiusWithinItsToleranceAndEnergyConserved) {
+    Scene scene = load_scene(REMORA_SOURCE_DIR "/solver/scenes/sedov.json");
+    GetParam().apply(scene);
+    const auto* entry = std::find_if(
+        std::begin(sedov_tolerances), std::end(sedov_tolerances),
+        [&](const SedovTolerance& tolerance) { return tolerance.name == GetParam().name; });
+    ASSERT_NE(entry, std::end(sedov_tolerances)) << "no tolerance for " << GetParam().name;
+    check_sedov(scene, entry->radius, entry->energy);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scheme, SedovFormulation,
+                         ::testing::ValuesIn(testing::single_phase_variants()),
+                         [](const auto& info) { return testing::variant_name(info.param); });
 
 INSTANTIATE_TEST_SUITE_P(TimeSteps, Sedov,
                          ::testing::Values(TimeStepping::global, TimeStepping::individual),

@@ -9,11 +9,14 @@
 #include "remora/measure/shock_tube_errors.hpp"
 #include "remora/run.hpp"
 #include "remora/spec/scene_file.hpp"
+#include "support/scheme_variants.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <optional>
 
 namespace remora {
@@ -26,15 +29,21 @@ struct SodErrors {
     std::size_t particles = 0;
 };
 
+using testing::SchemeVariant;
+
+const SchemeVariant study_scheme{"study", [](Scene&) {}};
+const SchemeVariant split_force_form{"split",
+                                     [](Scene& scene) { scene.sph.force_form = ForceForm::split; }};
+
 // Lattice spacing of the dense side in units of the tube's cross-section 0.25 / cells;
 // N_SPH as in sod.json unless given.
 SodErrors run_sod(int dense_cells_across, std::optional<double> neighbours = std::nullopt,
                   TimeStepping stepping = TimeStepping::global,
-                  ForceForm force_form = ForceForm::symmetrised) {
+                  const SchemeVariant& variant = study_scheme) {
     Scene scene = load_scene(REMORA_SOURCE_DIR "/solver/scenes/sod.json");
     if (neighbours) scene.sph.neighbours = *neighbours;
     scene.integrator.time_stepping = stepping;
-    scene.sph.force_form = force_form;
+    variant.apply(scene);
     const double spacing = 0.25 / dense_cells_across;
     std::get<RegionsInitialConditions>(scene.initial_conditions).particle_mass =
         std::pow(spacing, 3);
@@ -65,15 +74,14 @@ SodErrors run_sod(int dense_cells_across, std::optional<double> neighbours = std
     errors.star_pressure /= static_cast<double>(star_particles);
     errors.energy_drift =
         std::abs(final.total_energy() - initial.total_energy()) / initial.total_energy();
-    std::printf("Sod, N_SPH %g, %d dense cells across (%zu particles), %s steps, %s forces: "
+    std::printf("Sod, N_SPH %g, %d dense cells across (%zu particles), %s steps, %s scheme: "
                 "L1 rho %.4e, "
                 "v %.4e, P %.4e; energy drift %.2e; star-state P %.4f (exact %.4f); %ld steps, "
                 "%.3g particle updates\n",
                 scene.sph.neighbours, dense_cells_across, particles.size(),
-                stepping == TimeStepping::global ? "global" : "individual",
-                force_form == ForceForm::split ? "split" : "symmetrised", errors.density,
-                errors.velocity, errors.pressure, errors.energy_drift, errors.star_pressure,
-                exact.star_pressure(), simulation.steps(),
+                stepping == TimeStepping::global ? "global" : "individual", variant.name.c_str(),
+                errors.density, errors.velocity, errors.pressure, errors.energy_drift,
+                errors.star_pressure, exact.star_pressure(), simulation.steps(),
                 static_cast<double>(simulation.particle_updates()));
     return errors;
 }
@@ -123,10 +131,46 @@ INSTANTIATE_TEST_SUITE_P(TimeSteps, Sod,
 // 1.455e-2 / 1.068e-2, v 2.263e-2 / 1.718e-2, P 1.954e-2 / 1.418e-2, energy drift 2.3e-5 /
 // 1.5e-5 (each below the symmetrised form's).
 TEST(SodSplitForceForm, ConvergesToExactSolutionAndConservesEnergy) {
-    expect_convergence(run_sod(12, std::nullopt, TimeStepping::global, ForceForm::split),
-                       run_sod(18, std::nullopt, TimeStepping::global, ForceForm::split),
+    expect_convergence(run_sod(12, std::nullopt, TimeStepping::global, split_force_form),
+                       run_sod(18, std::nullopt, TimeStepping::global, split_force_form),
                        {1.82e-2, 2.83e-2, 2.44e-2}, {1.34e-2, 2.15e-2, 1.77e-2});
 }
+
+// Issue 10's formulations, each at its own tolerances: 1.25 x the L1 errors of its convergence
+// run (2026-12-12, 12 and 18 dense cells across, global steps), given here as measured.
+struct VariantTolerances {
+    const char* name;
+    L1Bounds measured_low, measured_high;
+};
+const VariantTolerances variant_tolerances[] = {
+    {"split_grad_h", {1.344e-2, 2.129e-2, 1.666e-2}, {9.123e-3, 1.588e-2, 1.131e-2}},
+    {"signal_velocity_balsara", {1.625e-2, 2.378e-2, 2.165e-2}, {1.191e-2, 1.784e-2, 1.573e-2}},
+    {"cullen_dehnen", {1.504e-2, 3.386e-2, 2.116e-2}, {1.138e-2, 2.590e-2, 1.555e-2}},
+    {"pressure_energy", {1.494e-2, 2.206e-2, 2.050e-2}, {1.132e-2, 1.790e-2, 1.540e-2}},
+    {"conduction", {2.200e-2, 2.894e-2, 2.605e-2}, {1.593e-2, 2.188e-2, 1.959e-2}},
+};
+
+L1Bounds with_margin(const L1Bounds& measured) {
+    return {1.25 * measured.density, 1.25 * measured.velocity, 1.25 * measured.pressure};
+}
+
+class SodFormulation : public ::testing::TestWithParam<SchemeVariant> {};
+
+TEST_P(SodFormulation, ConvergesToExactSolutionAndConservesEnergy) {
+    const SchemeVariant& variant = GetParam();
+    const auto* tolerances =
+        std::find_if(std::begin(variant_tolerances), std::end(variant_tolerances),
+                     [&](const VariantTolerances& entry) { return entry.name == variant.name; });
+    ASSERT_NE(tolerances, std::end(variant_tolerances)) << "no tolerances for " << variant.name;
+    expect_convergence(run_sod(12, std::nullopt, TimeStepping::global, variant),
+                       run_sod(18, std::nullopt, TimeStepping::global, variant),
+                       with_margin(tolerances->measured_low),
+                       with_margin(tolerances->measured_high));
+}
+
+INSTANTIATE_TEST_SUITE_P(Scheme, SodFormulation,
+                         ::testing::ValuesIn(testing::single_phase_variants()),
+                         [](const auto& info) { return testing::variant_name(info.param); });
 
 // Why sod.json uses N_SPH = 100 (results/README.md): at the drag scene's N_SPH = 58 the
 // lattice, stretched along x by the rarefaction, leaves a zeroth-order error that resolution

@@ -1,5 +1,6 @@
 #include "support/scenes.hpp"
 
+#include <cmath>
 #include <random>
 
 namespace remora::testing {
@@ -40,6 +41,18 @@ Particles random_hot_particles(const Scene& scene, std::size_t count, double vel
         particles[Field::internal_energy][i] = 0.5 + unit(random);
     }
     return particles;
+}
+
+double minimum_image_distance(const Particles& particles, const Box& box, std::size_t i,
+                              std::size_t j) {
+    double squared = 0.0;
+    const Field coordinates[] = {Field::position_x, Field::position_y, Field::position_z};
+    for (int axis = 0; axis < 3; ++axis) {
+        const double d =
+            box.separation(particles[coordinates[axis]][i], particles[coordinates[axis]][j], axis);
+        squared += d * d;
+    }
+    return std::sqrt(squared);
 }
 
 } // namespace remora::testing

@@ -15,4 +15,8 @@ Scene periodic_box_scene(double pressure = 1.0);
 Particles random_hot_particles(const Scene& scene, std::size_t count, double velocity_scale,
                                std::uint64_t seed);
 
+// |x_i - x_j| with the minimum image, for brute-force sums.
+double minimum_image_distance(const Particles& particles, const Box& box, std::size_t i,
+                              std::size_t j);
+
 } // namespace remora::testing

@@ -35,7 +35,8 @@ std::vector<double> balsara_factors(bool shear) {
     build_neighbour_list(particles, scene.box, grid, list);
     compute_density(particles, list, scene.sph, ActiveSet::all(particles.size()));
     apply_equation_of_state(particles, scene.eos);
-    compute_balsara_factor(particles, scene.box, list, ActiveSet::all(particles.size()));
+    compute_velocity_derivatives(particles, scene.box, list, ActiveSet::all(particles.size()));
+    compute_balsara_factor(particles, ActiveSet::all(particles.size()));
     return particles[Field::balsara_factor];
 }
 

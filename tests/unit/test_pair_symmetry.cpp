@@ -1,6 +1,7 @@
-// The pair interaction (SWIFT testSymmetry style): for each symmetrisation, the symmetric form
-// agrees bit for bit with two one-sided calls, F_ij = -F_ji, and the pair's energy exchange
-// balances its work: m_i du_i + m_j du_j = -(m_i a_i . v_i + m_j a_j . v_j).
+// The pair interaction (SWIFT testSymmetry style): for each symmetrisation and each scheme
+// option, the symmetric form agrees bit for bit with two one-sided calls, F_ij = -F_ji, and
+// the pair's energy exchange balances its work: m_i du_i + m_j du_j = -(m_i a_i . v_i +
+// m_j a_j . v_j) (conduction moves energy between the two and cancels in the sum).
 #include "remora/hydro_forces_kern.hpp"
 #include "remora/symmetrisation.hpp"
 
@@ -48,41 +49,66 @@ RandomPair random_pair(std::mt19937_64& random) {
                     pair.vj[1] - pair.vi[1],
                     pair.vj[2] - pair.vi[2],
                     r};
-    pair.i = {0.5 + unit(random), h_i, 0.5 + unit(random), 0.5 + unit(random),
-              0.5 + unit(random), 1.0};
-    pair.j = {0.5 + unit(random), h_j, 0.5 + unit(random), 0.5 + unit(random),
-              0.5 + unit(random), 1.0};
+    // Every field random, so that each scheme option below meets a general pair.
+    for (HydroSide* side : {&pair.i, &pair.j})
+        *side = {0.5 + unit(random), side == &pair.i ? h_i : h_j, 0.5 + unit(random),
+                 0.5 + unit(random), 0.5 + unit(random),          0.5 + unit(random),
+                 0.5 + unit(random), 0.5 + unit(random),          0.5 + unit(random)};
     return pair;
 }
 
+// The scheme options of the pair function (hydro_forces_kern.hpp), each on its own and all
+// together: the study's, grad-h factors (random f in the pairs), signal-velocity viscosity,
+// conduction and pressure-energy SPH.
+struct PairOption {
+    const char* name;
+    PairParameters parameters;
+    bool grad_h;
+};
+const PairOption pair_options[] = {
+    {"study", {{1.0, 2.0, 0.01}}, false},
+    {"grad_h", {{1.0, 2.0, 0.01}}, true},
+    {"signal_velocity", {{1.0, 2.0, 0.01, true}}, false},
+    {"conduction", {{1.0, 2.0, 0.01}, false, 5.0 / 3.0, 1.0}, false},
+    {"pressure_energy", {{1.0, 2.0, 0.01}, true}, false},
+    {"all", {{1.0, 2.0, 0.01, true}, true, 1.4, 0.7}, true},
+};
+
 TYPED_TEST(PairSymmetry, SymmetricFormMatchesOneSidedTwins) {
-    std::mt19937_64 random(3);
-    const ViscosityParameters viscosity{1.0, 2.0, 0.01};
-    int interacting = 0;
-    for (int trial = 0; trial < 2000; ++trial) {
-        const RandomPair p = random_pair(random);
-        const PairResult on_i = interact_one_sided<TypeParam>(p.forward, p.i, p.j, viscosity);
-        const PairResult on_j = interact_one_sided<TypeParam>(p.reverse, p.j, p.i, viscosity);
-        const SymmetricPairResult both =
-            interact_symmetric<TypeParam>(p.forward, p.i, p.j, viscosity);
-        EXPECT_EQ(both.on_i.ax, on_i.ax);
-        EXPECT_EQ(both.on_i.du, on_i.du);
-        EXPECT_EQ(both.on_j.ax, on_j.ax);
-        EXPECT_EQ(both.on_j.ay, on_j.ay);
-        EXPECT_EQ(both.on_j.az, on_j.az);
-        EXPECT_EQ(both.on_j.du, on_j.du);
-        EXPECT_EQ(on_i.abs_mu, on_j.abs_mu);
-        // Newton's third law: m_i a_i = -m_j a_j, to round-off of the two products.
-        EXPECT_NEAR(p.i.mass * on_i.ax, -p.j.mass * on_j.ax, 1e-14 * std::abs(p.i.mass * on_i.ax));
-        EXPECT_NEAR(p.i.mass * on_i.ay, -p.j.mass * on_j.ay, 1e-14 * std::abs(p.i.mass * on_i.ay));
-        // Energy: heating equals the work the pair force does against the relative motion.
-        const double heating = p.i.mass * on_i.du + p.j.mass * on_j.du;
-        const double work = p.i.mass * (on_i.ax * p.vi[0] + on_i.ay * p.vi[1] + on_i.az * p.vi[2]) +
-                            p.j.mass * (on_j.ax * p.vj[0] + on_j.ay * p.vj[1] + on_j.az * p.vj[2]);
-        EXPECT_NEAR(heating, -work, 1e-12 * (std::abs(heating) + std::abs(work)) + 1e-300);
-        interacting += on_i.ax != 0.0;
+    for (const PairOption& option : pair_options) {
+        SCOPED_TRACE(option.name);
+        std::mt19937_64 random(3);
+        const PairParameters& viscosity = option.parameters;
+        int interacting = 0;
+        for (int trial = 0; trial < 2000; ++trial) {
+            RandomPair p = random_pair(random);
+            if (!option.grad_h) p.i.grad_h_factor = p.j.grad_h_factor = 1.0;
+            const PairResult on_i = interact_one_sided<TypeParam>(p.forward, p.i, p.j, viscosity);
+            const PairResult on_j = interact_one_sided<TypeParam>(p.reverse, p.j, p.i, viscosity);
+            const SymmetricPairResult both =
+                interact_symmetric<TypeParam>(p.forward, p.i, p.j, viscosity);
+            EXPECT_EQ(both.on_i.ax, on_i.ax);
+            EXPECT_EQ(both.on_i.du, on_i.du);
+            EXPECT_EQ(both.on_j.ax, on_j.ax);
+            EXPECT_EQ(both.on_j.ay, on_j.ay);
+            EXPECT_EQ(both.on_j.az, on_j.az);
+            EXPECT_EQ(both.on_j.du, on_j.du);
+            EXPECT_EQ(on_i.abs_mu, on_j.abs_mu);
+            // Newton's third law: m_i a_i = -m_j a_j, to round-off of the two products.
+            EXPECT_NEAR(p.i.mass * on_i.ax, -p.j.mass * on_j.ax,
+                        1e-14 * std::abs(p.i.mass * on_i.ax));
+            EXPECT_NEAR(p.i.mass * on_i.ay, -p.j.mass * on_j.ay,
+                        1e-14 * std::abs(p.i.mass * on_i.ay));
+            // Energy: heating equals the work the pair force does against the relative motion.
+            const double heating = p.i.mass * on_i.du + p.j.mass * on_j.du;
+            const double work =
+                p.i.mass * (on_i.ax * p.vi[0] + on_i.ay * p.vi[1] + on_i.az * p.vi[2]) +
+                p.j.mass * (on_j.ax * p.vj[0] + on_j.ay * p.vj[1] + on_j.az * p.vj[2]);
+            EXPECT_NEAR(heating, -work, 1e-12 * (std::abs(heating) + std::abs(work)) + 1e-300);
+            interacting += on_i.ax != 0.0;
+        }
+        EXPECT_GT(interacting, 500); // the random pairs mostly lie within the kernel's support
     }
-    EXPECT_GT(interacting, 500); // the random pairs mostly lie within the kernel's support
 }
 
 TEST(Symmetrisation, MeansAreSymmetricAndOrdered) {

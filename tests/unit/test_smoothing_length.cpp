@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace remora {
 namespace {
@@ -17,15 +18,8 @@ namespace {
 // N_i(h) by brute force over all particles, with the minimum image.
 double weighted_count(const Particles& particles, const Box& box, std::size_t i, double h) {
     double sum = 0.0;
-    for (std::size_t j = 0; j < particles.size(); ++j) {
-        const double dx =
-            box.separation(particles[Field::position_x][i], particles[Field::position_x][j], 0);
-        const double dy =
-            box.separation(particles[Field::position_y][i], particles[Field::position_y][j], 1);
-        const double dz =
-            box.separation(particles[Field::position_z][i], particles[Field::position_z][j], 2);
-        sum += kernel::shape(std::sqrt(dx * dx + dy * dy + dz * dz) / h);
-    }
+    for (std::size_t j = 0; j < particles.size(); ++j)
+        sum += kernel::shape(testing::minimum_image_distance(particles, box, i, j) / h);
     return 32.0 / 3.0 * sum;
 }
 
@@ -50,6 +44,47 @@ TEST(SmoothingLength, ReachesTargetCountToTolerance) {
             weighted_count(particles, scene.box, i, particles[Field::smoothing_length][i]);
         EXPECT_NEAR(count, 50.0, 50.0 * 1e-8) << "particle " << i;
     }
+}
+
+// The mass rule, (4 pi/3)(2h)^3 rho_i = N_SPH m_i, on unequal masses; and the count rule's
+// h exactly where the masses are equal.
+TEST(SmoothingLength, MassRuleHoldsTheMassInTheSupport) {
+    Scene scene = testing::periodic_box_scene();
+    scene.sph.neighbours = 50;
+    scene.sph.h_tolerance = 1e-8;
+    scene.sph.smoothing_length_rule = SmoothingLengthRule::mass;
+    Particles particles = prepared(scene, 2000);
+    CellGrid grid;
+    solve_smoothing_lengths(particles, scene.box, scene.sph, grid, 0,
+                            ActiveSet::all(particles.size()));
+    int differ = 0;
+    for (std::size_t i = 0; i < particles.size(); i += 37) {
+        const double h = particles[Field::smoothing_length][i];
+        double density = 0.0;
+        for (std::size_t j = 0; j < particles.size(); ++j)
+            density +=
+                particles[Field::mass][j] *
+                kernel::value(testing::minimum_image_distance(particles, scene.box, i, j), h);
+        const double held = 4.0 * std::numbers::pi / 3.0 * std::pow(2.0 * h, 3) * density /
+                            particles[Field::mass][i];
+        EXPECT_NEAR(held, 50.0, 50.0 * 1e-8) << "particle " << i;
+        differ += std::abs(weighted_count(particles, scene.box, i, h) - 50.0) > 1.0;
+    }
+    EXPECT_GT(differ, 10); // with masses in [0.5, 1.5] m, the count rule's h is another
+}
+
+TEST(SmoothingLength, MassRuleIsTheCountRuleForEqualMasses) {
+    Scene scene = testing::periodic_box_scene();
+    scene.sph.neighbours = 50;
+    Particles counted = prepared(scene, 2000);
+    for (double& mass : counted[Field::mass])
+        mass = 1.0 / 2000.0;
+    Particles weighed = counted;
+    CellGrid grid;
+    solve_smoothing_lengths(counted, scene.box, scene.sph, grid, 0, ActiveSet::all(2000));
+    scene.sph.smoothing_length_rule = SmoothingLengthRule::mass;
+    solve_smoothing_lengths(weighed, scene.box, scene.sph, grid, 0, ActiveSet::all(2000));
+    EXPECT_EQ(counted[Field::smoothing_length], weighed[Field::smoothing_length]);
 }
 
 TEST(SmoothingLength, FloorIsRespected) {

@@ -100,13 +100,15 @@ RelaxedClump make_clump(const Scene& scene, const ClumpConfig& clump,
     const Scene isolated = isolation_scene(scene, clump);
     Simulation simulation(isolated, random_sphere(clump, internal_energy));
     const double damping_time = damping_time_fraction * clump.relaxation_time;
+    const bool isothermal = clump.preparation != ClumpPreparation::adiabatic;
     if (clump.relaxation_time > 0.0)
         integrate(simulation, [&](const Simulation&, double dt, bool) {
-            // Fixed temperature, a stand-in for the radiative cooling of the study's code.
+            // Fixed temperature, a stand-in for the radiative cooling of the study's code,
+            // unless the preparation is adiabatic.
             Particles& state = simulation.particles_between_steps();
             const double damping = std::exp(-dt / damping_time);
             for (std::size_t i = 0; i < state.size(); ++i) {
-                state[Field::internal_energy][i] = internal_energy;
+                if (isothermal) state[Field::internal_energy][i] = internal_energy;
                 for (const Field v : {Field::velocity_x, Field::velocity_y, Field::velocity_z})
                     state[v][i] *= damping;
             }

@@ -12,6 +12,22 @@ NLOHMANN_JSON_SERIALIZE_ENUM(DensityForm, {{DensityForm::gather, "gather"},
                                            {DensityForm::symmetric, "symmetric"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(ForceForm,
                              {{ForceForm::symmetrised, "symmetrised"}, {ForceForm::split, "split"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(SmoothingLengthRule, {{SmoothingLengthRule::count, "count"},
+                                                   {SmoothingLengthRule::mass, "mass"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(Formulation, {{Formulation::density_energy, "density_energy"},
+                                           {Formulation::pressure_energy, "pressure_energy"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(ConductionType, {{ConductionType::none, "none"},
+                                              {ConductionType::price2008, "price2008"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(DecouplingType, {{DecouplingType::none, "none"},
+                                              {DecouplingType::pearce1999, "pearce1999"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(ViscosityType, {{ViscosityType::monaghan, "monaghan"},
+                                             {ViscosityType::signal_velocity, "signal_velocity"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(AlphaEvolution, {{AlphaEvolution::constant, "constant"},
+                                              {AlphaEvolution::cullen_dehnen, "cullen_dehnen"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(ClumpPreparation,
+                             {{ClumpPreparation::isothermal, "isothermal"},
+                              {ClumpPreparation::adiabatic, "adiabatic"},
+                              {ClumpPreparation::temperature_floor, "temperature_floor"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(UnitSystemName,
                              {{UnitSystemName::code, "code"}, {UnitSystemName::astro, "astro"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(GravityType, {{GravityType::none, "none"},
@@ -122,6 +138,8 @@ DragInitialConditions drag_from_json(const json& object) {
     read(clump, "velocity", drag.clump.velocity);
     read(clump, "seed", drag.clump.seed);
     read(clump, "relaxation_time", drag.clump.relaxation_time);
+    read(clump, "preparation", drag.clump.preparation);
+    read(clump, "cooling_below", drag.clump.cooling_below);
     return drag;
 }
 
@@ -146,7 +164,9 @@ json drag_to_json(const DragInitialConditions& drag) {
                      {"position", clump.position},
                      {"velocity", clump.velocity},
                      {"seed", clump.seed},
-                     {"relaxation_time", clump.relaxation_time}}}};
+                     {"relaxation_time", clump.relaxation_time},
+                     {"preparation", clump.preparation},
+                     {"cooling_below", clump.cooling_below}}}};
     write_path(object["medium"], "file", drag.medium.file);
     write_path(object["clump"], "file", clump.file);
     return object;
@@ -214,8 +234,23 @@ void from_json(const json& object, Scene& scene) {
     read(sph, "density_form", scene.sph.density_form);
     read(sph, "symmetrisation", scene.sph.symmetrisation);
     read(sph, "force_form", scene.sph.force_form);
+    read(sph, "grad_h", scene.sph.grad_h);
+    read(sph, "smoothing_length_rule", scene.sph.smoothing_length_rule);
+    read(sph, "formulation", scene.sph.formulation);
+    const json& conduction = section(sph, "conduction");
+    read(conduction, "type", scene.sph.conduction.type);
+    read(conduction, "alpha", scene.sph.conduction.alpha);
+    const json& decoupling = section(sph, "decoupling");
+    read(decoupling, "type", scene.sph.decoupling.type);
+    read(decoupling, "hot_temperature", scene.sph.decoupling.hot_temperature);
+    read(decoupling, "cold_temperature", scene.sph.decoupling.cold_temperature);
 
     const json& viscosity = section(object, "viscosity");
+    read(viscosity, "type", scene.viscosity.type);
+    const json& alpha_evolution = section(viscosity, "alpha_evolution");
+    read(alpha_evolution, "type", scene.viscosity.alpha_evolution.type);
+    read(alpha_evolution, "minimum", scene.viscosity.alpha_evolution.minimum);
+    read(alpha_evolution, "decay", scene.viscosity.alpha_evolution.decay);
     read(viscosity, "alpha", scene.viscosity.alpha);
     read(viscosity, "beta", scene.viscosity.beta);
     read(viscosity, "eta2", scene.viscosity.eta2);
@@ -284,8 +319,22 @@ void to_json(json& object, const Scene& scene) {
                      {"neighbour_skin", scene.sph.neighbour_skin},
                      {"density_form", scene.sph.density_form},
                      {"symmetrisation", scene.sph.symmetrisation},
-                     {"force_form", scene.sph.force_form}};
-    object["viscosity"] = {{"type", "monaghan"},
+                     {"force_form", scene.sph.force_form},
+                     {"grad_h", scene.sph.grad_h},
+                     {"smoothing_length_rule", scene.sph.smoothing_length_rule},
+                     {"formulation", scene.sph.formulation},
+                     {"conduction",
+                      {{"type", scene.sph.conduction.type}, {"alpha", scene.sph.conduction.alpha}}},
+                     {"decoupling",
+                      {{"type", scene.sph.decoupling.type},
+                       {"hot_temperature", scene.sph.decoupling.hot_temperature},
+                       {"cold_temperature", scene.sph.decoupling.cold_temperature}}}};
+    const AlphaEvolutionConfig& alpha_evolution = scene.viscosity.alpha_evolution;
+    object["viscosity"] = {{"type", scene.viscosity.type},
+                           {"alpha_evolution",
+                            {{"type", alpha_evolution.type},
+                             {"minimum", alpha_evolution.minimum},
+                             {"decay", alpha_evolution.decay}}},
                            {"alpha", scene.viscosity.alpha},
                            {"beta", scene.viscosity.beta},
                            {"eta2", scene.viscosity.eta2},

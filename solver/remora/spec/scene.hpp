@@ -24,9 +24,33 @@ enum class DensityForm { gather, symmetric };
 // The pressure force's kernel: the study's symmetrised W̄_ij (sph.symmetrisation), or the split
 // form of GADGET-2 and SWIFT, P_i/rho_i^2 grad W(h_i) + P_j/rho_j^2 grad W(h_j).
 enum class ForceForm { symmetrised, split };
+// How h follows the particles: the kernel-weighted count (4 pi / 3) (2h)^3 sum_j W = N_SPH, or
+// its mass-weighted form (4 pi / 3) (2h)^3 rho = N_SPH m_i (GADGET-2's). They agree when the
+// masses are equal.
+enum class SmoothingLengthRule { count, mass };
+// What the pressure force is built on: the density and u (the study's), or the energy density
+// q_i = sum_j m_j u_j W(r_ij, h_i) of pressure-energy SPH (Saitoh & Makino 2013; Hopkins 2013).
+enum class Formulation { density_energy, pressure_energy };
+enum class ConductionType { none, price2008 };
+enum class DecouplingType { none, pearce1999 };
 
 struct EosConfig {
     double gamma = 5.0 / 3.0;
+};
+
+// Artificial thermal conduction (Price 2008): du_i/dt += sum_j m_j alpha_u v_u (u_i - u_j) /
+// rhō_ij dW̄_ij/dr with v_u = sqrt(|P_i - P_j| / rhō_ij).
+struct ConductionConfig {
+    ConductionType type = ConductionType::none;
+    double alpha = 1.0;
+};
+
+// Phase decoupling (Pearce et al. 1999): a particle hotter than hot_temperature leaves
+// neighbours colder than cold_temperature out of its density sum. Drag scenes only (kelvin).
+struct DecouplingConfig {
+    DecouplingType type = DecouplingType::none;
+    double hot_temperature = 1e5;
+    double cold_temperature = 1.2e4;
 };
 
 struct SphConfig {
@@ -41,9 +65,34 @@ struct SphConfig {
     DensityForm density_form = DensityForm::gather;
     Symmetrisation symmetrisation = Symmetrisation::arithmetic;
     ForceForm force_form = ForceForm::symmetrised;
+    // Springel & Hernquist (2002) grad-h factors f_i on each pressure term: split form and
+    // gather density only.
+    bool grad_h = false;
+    SmoothingLengthRule smoothing_length_rule = SmoothingLengthRule::count;
+    Formulation formulation = Formulation::density_energy;
+    ConductionConfig conduction;
+    DecouplingConfig decoupling;
+};
+
+// monaghan: Pi_ij of Eq. 6's viscosity with alpha, beta and eta^2 (the study's);
+// signal_velocity: Pi_ij = -(alpha / 2) v_sig w_ij / rhō_ij, v_sig = c_i + c_j - 3 w_ij,
+// w_ij = v_ij . r_ij / r_ij (Monaghan 1997).
+enum class ViscosityType { monaghan, signal_velocity };
+enum class AlphaEvolution { constant, cullen_dehnen };
+
+// A time-dependent alpha in the style of Cullen & Dehnen (2010), alpha_max = viscosity.alpha:
+// each particle's alpha jumps to alpha_loc = alpha_max (2h)^2 A / ((2h)^2 A + c^2), with
+// A = max(-d(div v)/dt, 0) where div v < 0, and otherwise decays towards it on
+// tau = h / (decay c), never below minimum.
+struct AlphaEvolutionConfig {
+    AlphaEvolution type = AlphaEvolution::constant;
+    double minimum = 0.02;
+    double decay = 0.2;
 };
 
 struct ViscosityConfig {
+    ViscosityType type = ViscosityType::monaghan;
+    AlphaEvolutionConfig alpha_evolution;
     double alpha = 1.0;
     double beta = 2.0;
     double eta2 = 0.01; // eta^2 in units of h_ij^2
@@ -120,6 +169,12 @@ struct MediumConfig {
     GlassConfig glass;
 };
 
+// How the clump's gas is heated and cooled: relaxed at its temperature, then adiabatic in the
+// run (isothermal, the default); adiabatic in both; or held at a floor in both
+// (temperature_floor: gas below cooling_below is reset to the clump's temperature after each
+// step, a stand-in for the radiative cooling of the study's code).
+enum class ClumpPreparation { isothermal, adiabatic, temperature_floor };
+
 struct ClumpConfig {
     std::optional<std::filesystem::path> file; // instead of making one; see the schema
     long particles = 100;
@@ -130,6 +185,8 @@ struct ClumpConfig {
     Vector3 velocity{500.0, 0.0, 0.0};
     std::uint64_t seed = 1;
     double relaxation_time = 3.0; // Gyr in isolation under self-gravity, with damping
+    ClumpPreparation preparation = ClumpPreparation::isothermal;
+    double cooling_below = 1e5; // K, temperature_floor only
 };
 
 struct DragInitialConditions {

@@ -23,6 +23,37 @@ void check_region_inside_box(const Region& region, const Box& box, const std::st
     }
 }
 
+// Combinations the formulations are not derived for.
+void check_scheme(const Scene& scene, const std::string& source) {
+    const SphConfig& sph = scene.sph;
+    if (sph.grad_h) {
+        // The grad-h factors follow from a Lagrangian with one h per particle: the split form,
+        // the gather density and forces on rho.
+        if (sph.force_form != ForceForm::split)
+            reject(source, "/sph/grad_h", "grad-h terms need force_form split");
+        if (sph.density_form != DensityForm::gather)
+            reject(source, "/sph/grad_h", "grad-h terms need density_form gather");
+        if (sph.formulation != Formulation::density_energy)
+            reject(source, "/sph/grad_h", "grad-h terms need formulation density_energy");
+    }
+    if (sph.decoupling.type != DecouplingType::none) {
+        if (!std::holds_alternative<DragInitialConditions>(scene.initial_conditions))
+            reject(source, "/sph/decoupling",
+                   "phase decoupling needs a drag scene (its temperatures need the mean "
+                   "molecular weight)");
+        if (!(sph.decoupling.cold_temperature < sph.decoupling.hot_temperature))
+            reject(source, "/sph/decoupling/cold_temperature",
+                   "cold_temperature must lie below hot_temperature");
+    }
+    const AlphaEvolutionConfig& alpha = scene.viscosity.alpha_evolution;
+    if (alpha.type == AlphaEvolution::cullen_dehnen && !(scene.viscosity.alpha > 0.0))
+        reject(source, "/viscosity/alpha",
+               "a time-dependent alpha needs viscosity.alpha above 0 (its maximum)");
+    if (alpha.type == AlphaEvolution::cullen_dehnen && alpha.minimum > scene.viscosity.alpha)
+        reject(source, "/viscosity/alpha_evolution/minimum",
+               "the minimum alpha must not exceed viscosity.alpha, its maximum");
+}
+
 } // namespace
 
 void check_scene(const Scene& scene, const std::string& source) {
@@ -43,6 +74,7 @@ void check_scene(const Scene& scene, const std::string& source) {
             reject(source, "/integrator/time_steps",
                    "individual time steps need gravity type none or clump, not periodic");
     }
+    check_scheme(scene, source);
     if (const auto* regions = std::get_if<RegionsInitialConditions>(&scene.initial_conditions))
         for (std::size_t i = 0; i < regions->regions.size(); ++i)
             check_region_inside_box(regions->regions[i], scene.box, source,
