@@ -18,8 +18,8 @@ DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libhdf5-dev libfftw3-dev lib
 	nlohmann-json3-dev libsqlite3-dev libgtest-dev libbenchmark-dev libvalijson-dev \
 	libcli11-dev python3-h5py python3-numpy python3-matplotlib
 
-.PHONY: all deps configure build test bench vectorisation speed time-steps estimators scheme-space fuzz \
-	reproduce campaigns figures report clean
+.PHONY: all deps configure build test bench vectorisation speed time-steps estimators scheme-space \
+	clump-heating fuzz reproduce campaigns figures report clean
 
 all: build
 
@@ -170,6 +170,12 @@ scheme-space: build
 	$(CAMPAIGN) --db $(SCHEME_SPACE_DATABASE) run scheme_space_tables.json --quiet
 	$(PYTHON) results/scripts/scheme_space.py --db $(SCHEME_SPACE_DATABASE) \
 		--out results/scheme_space.md --figures results/figures
+
+# The clump's temperature and size under each clump preparation, the first 0.6 Gyr of the
+# Mach 1 cell (issue 10: why phase decoupling is also run with the floor).
+clump-heating: build
+	$(PYTHON) results/scripts/clump_heating.py --solver $(BUILD_DIR)/solver/solver \
+		--out results/clump_heating.md
 
 clean:
 	rm -rf $(BUILD_DIR)

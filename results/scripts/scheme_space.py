@@ -9,6 +9,7 @@ Campaigns read (campaign/specs/):
 - scheme_space: the three x1 regimes, each switch one at a time from the paper's default, at
   three clump positions;
 - scheme_space_cross: the two switches that moved R_eff most, crossed;
+- scheme_space_remedies: the three remedies with and without the clump's 1e4 K floor;
 - scheme_space_tables: the paper's default and the combination closest to the paper's x1
   cells over the five media of Tables 2 and 3 (the paper's 18 cells).
 report.py includes the same section in results/REPORT.md. Every number is computed here from
@@ -45,8 +46,10 @@ FIELD_LABELS = {
     "/sph/conduction/type": lambda v: "conduction" if v != "none" else "no conduction",
     "/sph/decoupling/type": lambda v: "phase decoupling" if v != "none" else "no decoupling",
 }
-# The modern remedies of the issue, by the field that switches each on.
+# The modern remedies of the issue, by the field that switches each on, and the clump's floor
+# they are also run with.
 REMEDY_FIELDS = ["/sph/formulation", "/sph/conduction/type", "/sph/decoupling/type"]
+FLOOR = {"/initial_conditions/clump/preparation": "temperature_floor"}
 
 
 def settings_of(value):
@@ -75,13 +78,16 @@ class SchemeSpace:
         spec = json.loads((SPECS / "scheme_space.json").read_text())
         switch_axis = next(axis for axis in spec["axes"] if axis["name"] == "switch")
         self.switch_order = [key_of(settings_of(value)) for value in switch_axis["values"]]
+        for value in switch_axis["values"]:
+            self.settings[key_of(settings_of(value))] = settings_of(value)
         for run in database.runs("scheme_space"):
             self.add(run, settings_of(run.coordinates["switch"]),
                      tuple(run.coordinates["position"]))
-        for run in database.runs("scheme_space_cross"):
-            settings = {**settings_of(run.coordinates["first"]),
-                        **settings_of(run.coordinates["second"])}
-            self.add(run, settings, tuple(run.coordinates["position"]))
+        for campaign in ("scheme_space_cross", "scheme_space_remedies"):
+            for run in database.runs(campaign):
+                settings = {**settings_of(run.coordinates["first"]),
+                            **settings_of(run.coordinates["second"])}
+                self.add(run, settings, tuple(run.coordinates["position"]))
         self.tables = {}  # combination key -> {(regime, medium key): run}
         for run in database.runs("scheme_space_tables"):
             settings = settings_of(run.coordinates["combination"])
@@ -231,6 +237,14 @@ def cross_section(space, lines):
     a, b = space.cross_keys[:2]
     both = key_of({**space.settings[a], **space.settings[b]})
     lines.append("### The two most influential, crossed\n")
+    ranking = sorted(((np.mean([abs(change(space.paired(regime, key, r_eff))[0])
+                                for regime in REGIME_ORDER]), key)
+                      for key in space.switch_order if key != key_of({})), reverse=True)
+    lines.append("Mean |ΔR_eff| over the three regimes, largest first: " + ", ".join(
+        f"{label_of(space.settings[key])} {value:.1f}%" for value, key in ranking[:5]) +
+        ". The cross takes the first and the next that changes another part of the scheme "
+        "(grad-h terms are a variant of the split form, and kernel averaging shares its "
+        "two-kernel gradient).\n")
     lines.append(f"A = {label_of(space.settings[a])}, B = {label_of(space.settings[b])} "
                  "(campaign `scheme_space_cross.json`). 'A × B alone' multiplies the single "
                  "changes: the difference is their interaction.\n")
@@ -273,9 +287,10 @@ def closest_section(space, lines):
     lines.append("First a screen on the x1 cells: every combination run in all three regimes, "
                  "ranked by the rms of log(R_eff / paper) over Mach 1/3, 1 and 2 (the paper's "
                  "x1 value the mean of its Table 2 and Table 3 rows).\n")
+    shown = screened[:6] + [entry for entry in screened[6:] if entry[1] == key_of({})]
     rows = [[label_of(space.settings[key]), f"{100 * rms_value:.1f}%"] +
             [f"{100 * (math.exp(r) - 1):+.0f}%" for r in residuals]
-            for rms_value, key, residuals in screened[:6]]
+            for rms_value, key, residuals in shown]
     lines.append(table(["combination", "rms", "Mach 1/3", "Mach 1", "Mach 2"], rows))
     if not space.tables:
         lines.append("The 18 cells have not been run (`campaign run scheme_space_tables.json`).\n")
@@ -324,33 +339,50 @@ def medium_label(settings):
     return ", ".join(f"{pointer.rsplit('/', 1)[1]} {value:g}" for pointer, value in settings.items())
 
 
+def excess_ratios(space, key):
+    """R_eff/h_ij at Mach 1/3 over R_eff/h_ij at Mach 1, paired by clump position."""
+    low, high = space.cell("mach_1/3", key), space.cell("mach_1", key)
+    return [r_over_h_ij(low[p]) / r_over_h_ij(high[p]) for p in sorted(low) if p in high]
+
+
+def is_remedy_row(settings):
+    """The paper's default, the floor, and each remedy alone or with the floor."""
+    rest = {p: v for p, v in settings.items() if FLOOR.get(p) != v}
+    return len(rest) <= 1 and all(pointer in REMEDY_FIELDS for pointer in rest)
+
+
 def subsonic_section(space, lines):
     lines.append("### Does a remedy remove the excess subsonic drag?\n")
     paper = paper_x1("mach_1/3")[1] / paper_x1("mach_1")[1]
+    default = excess_ratios(space, key_of({}))
+    default_excess = float(np.mean(default)) - 1 if default else math.nan
     lines.append("The excess is R_eff/h_ij at Mach 1/3 over R_eff/h_ij at Mach 1, paired by clump "
-                 "position (a drag set by h_ij alone would give 1). The paper's x1 rows give "
-                 f"{paper:.2f}. A remedy removes the excess when its ratio is 1 or below within "
-                 "two standard errors. Cost: wall time relative to the paper's default, over the "
-                 "three regimes' runs.\n")
+                 "position: a drag set by h_ij alone would give 1. The paper's x1 rows give "
+                 f"{paper:.2f}, remora's default {default_excess + 1:.2f}. A remedy removes the "
+                 "excess when its ratio is 1 or below within two standard errors; 'share "
+                 "removed' is 1 − (ratio − 1)/(default − 1). Each remedy also with the clump's "
+                 "1e4 K floor (campaign `scheme_space_remedies.json`), which phase decoupling "
+                 "presumes: without it the clump heats above the decoupling's cold threshold. "
+                 "Cost: wall time relative to the paper's default over the three regimes.\n")
     rows = []
-    for key in space.switch_order:
+    keys = sorted((key for key in space.settings if is_remedy_row(space.settings[key])),
+                  key=lambda key: (len(space.settings[key]), label_of(space.settings[key])))
+    for key in keys:
         settings = space.settings[key]
-        if settings and not any(pointer in REMEDY_FIELDS for pointer in settings):
-            continue
-        low, high = space.cell("mach_1/3", key), space.cell("mach_1", key)
-        ratios = [r_over_h_ij(low[p]) / r_over_h_ij(high[p]) for p in sorted(low) if p in high]
+        ratios = excess_ratios(space, key)
         if not ratios:
             continue
         mean, scatter = study.mean_and_scatter(ratios)
         error = scatter / math.sqrt(len(ratios)) if len(ratios) > 1 else 0.0
         verdict = "—" if not settings else ("yes" if mean - 2 * error <= 1 else "no")
+        removed = "—" if not settings else f"{1 - (mean - 1) / default_excess:.0%}"
         costs = [c for regime in REGIME_ORDER for c in space.paired(regime, key, wall)]
         rows.append([label_of(settings), f"{mean:.2f} ± {error:.2f}",
-                     mean_pm([r_over_h_ij(r) for r in low.values()]),
-                     mean_pm([r_over_h_ij(r) for r in high.values()]), verdict,
-                     g(float(np.mean(costs)), 3)])
+                     mean_pm([r_over_h_ij(r) for r in space.cell("mach_1/3", key).values()]),
+                     mean_pm([r_over_h_ij(r) for r in space.cell("mach_1", key).values()]),
+                     verdict, removed, g(float(np.mean(costs)), 3)])
     lines.append(table(["scheme", "excess (M1/3 : M1)", "R/h_ij Mach 1/3", "R/h_ij Mach 1",
-                        "removes it", "wall ×"], rows))
+                        "removes it", "share removed", "wall ×"], rows))
 
 
 def section(database, figures, out, heading="##"):

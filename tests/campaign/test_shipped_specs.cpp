@@ -45,6 +45,9 @@ TEST(ShippedSpecs, EachExpandsIntoItsGrid) {
                                                       {"time_steps", 18},
                                                       {"clump_positions", 9},
                                                       {"scheme_space", 162},
+                                                      {"scheme_space_cross", 36},
+                                                      {"scheme_space_remedies", 72},
+                                                      {"scheme_space_tables", 30},
                                                       {"time_steps_sedov", 2},
                                                       {"time_steps_sod", 2},
                                                       {"smoke", 4}};
@@ -80,6 +83,37 @@ TEST(ShippedSpecs, TheStudysSharedCellsAreOneRun) {
                           std::inserter(common, common.begin()));
     ASSERT_EQ(common.size(), 1u) << "the arithmetic, compact, seed-1 Mach 1 run";
     EXPECT_TRUE(scheme.contains(*common.begin()));
+}
+
+// The scheme-space campaigns reuse scheme_space's runs wherever they hold the same point: the
+// cross's single switches, the remedies without the floor and the floor alone, and the x1
+// cells of the 18-cell campaign.
+TEST(ShippedSpecs, SchemeSpaceCampaignsShareTheirCommonRuns) {
+    const std::set<std::string> single = ids_of(jobs_of("scheme_space"));
+    auto shared_with_single = [&](const char* name) {
+        std::size_t shared = 0;
+        for (const std::string& id : ids_of(jobs_of(name)))
+            shared += single.contains(id);
+        return shared;
+    };
+    EXPECT_EQ(shared_with_single("scheme_space_cross"), 27u)
+        << "3 regimes x 3 schemes x 3 positions";
+    EXPECT_EQ(shared_with_single("scheme_space_remedies"), 45u)
+        << "3 regimes x (4 without the floor + the floor alone) x 3 positions";
+    EXPECT_EQ(shared_with_single("scheme_space_tables"), 6u) << "3 regimes x 2 combinations, x1";
+}
+
+// The 18-cell campaign writes its media as the table presets make them.
+TEST(ShippedSpecs, SchemeSpaceTablesMediaAreTheTablesMedia) {
+    std::set<std::pair<long, double>> tables, scheme;
+    for (const char* name : {"table2", "table3"})
+        for (const Job& job : jobs_of(name))
+            tables.insert({job.scene["initial_conditions"]["medium"]["particles"].get<long>(),
+                           job.scene["initial_conditions"]["medium"]["overdensity"].get<double>()});
+    for (const Job& job : jobs_of("scheme_space_tables"))
+        scheme.insert({job.scene["initial_conditions"]["medium"]["particles"].get<long>(),
+                       job.scene["initial_conditions"]["medium"]["overdensity"].get<double>()});
+    EXPECT_EQ(scheme, tables);
 }
 
 TEST(ShippedSpecs, MachScanPointsTravelTheSameDistance) {
