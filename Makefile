@@ -162,14 +162,14 @@ estimators: build
 # What sets the drag (issue 10): each scheme switch alone in the three x1 regimes at three clump
 # positions, the two most influential crossed, and the paper's 18 cells for the paper's default
 # and the combination closest to the paper, into results/scheme_space/; results/scheme_space.md
-# and its tornado chart from it (REPORT.md includes the same section).
+# and its tornado chart from it, and the same section into REPORT.md.
 scheme-space: build
 	mkdir -p results/scheme_space
 	$(CAMPAIGN) --db $(SCHEME_SPACE_DATABASE) run scheme_space.json --quiet
 	$(CAMPAIGN) --db $(SCHEME_SPACE_DATABASE) run scheme_space_cross.json --quiet
 	$(CAMPAIGN) --db $(SCHEME_SPACE_DATABASE) run scheme_space_tables.json --quiet
 	$(PYTHON) results/scripts/scheme_space.py --db $(SCHEME_SPACE_DATABASE) \
-		--out results/scheme_space.md --figures results/figures
+		--out results/scheme_space.md --figures results/figures --report results/REPORT.md
 
 # The clump's temperature and size under each clump preparation, the first 0.6 Gyr of the
 # Mach 1 cell (issue 10: why phase decoupling is also run with the floor).

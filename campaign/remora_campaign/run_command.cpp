@@ -131,8 +131,10 @@ Work work_to_do(Store& store, const CampaignSpec& spec, const std::vector<Job>& 
         } else if (in_slurm(row)) {
             work.in_slurm.push_back({row.id, *row.slurm_job_id, row.status == JobStatus::running});
         } else {
-            // A stale result's run directory would be taken for a finished run: rerun afresh.
-            if (row.status == JobStatus::done)
+            // A stale result's run directory, or a failed job's (a run that ended, or one whose
+            // result the ingest refused), would be taken for a finished run: rerun afresh. An
+            // unfinished job's run directory is kept: a finished run there is ingested.
+            if (row.status != JobStatus::pending && row.status != JobStatus::running)
                 fs::remove_all(run_directory_of(work_directory, row.id));
             work.to_run.push_back({row.id, by_id.at(row.id)->scene});
         }

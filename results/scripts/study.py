@@ -46,13 +46,15 @@ class Run:
         return self.directory / self.result["snapshots"][index]
 
 
-def report_arguments(description, *extra):
-    """--db and --out, the two arguments of every report script, and any extra ones (each
-    required, as "--figures")."""
+def report_arguments(description, *extra, optional=()):
+    """--db and --out, the two arguments of every report script, any extra ones (each
+    required, as "--figures") and any optional ones."""
     parser = argparse.ArgumentParser(description=description,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     for name in ("--db", "--out", *extra):
         parser.add_argument(name, required=True)
+    for name in optional:
+        parser.add_argument(name)
     return parser.parse_args()
 
 

@@ -144,6 +144,33 @@ TEST_F(CampaignFaults, HangingSolverIsKilledAtTheTimeoutAndTheCampaignGoesOn) {
     expect_sound(3, 3);
 }
 
+// A job whose finished run could not be ingested (its result from another solver version, as
+// when the solver is rebuilt while a campaign runs) is failed; --retry-failed must run it
+// afresh rather than offer the same run directory to the ingest again. The stand-in stamps
+// each result with $REMORA_TEST_RESULT_VERSION and answers --version with
+// $REMORA_TEST_SOLVER_VERSION.
+TEST_F(CampaignFaults, RetriedJobWhoseResultWasRejectedRunsAfresh) {
+    write_wrapper("if [ \"$1\" = run ]; then '" + solver_binary +
+                  "' \"$@\" || exit $?; sed -i -E 's/(\"solver_version\": *\")[^\"]*/\\1'"
+                  "\"$REMORA_TEST_RESULT_VERSION\"'/' \"$4/result.json\"; exit 0; fi\n");
+    const fs::path spec = write_spec();
+    setenv("REMORA_TEST_SOLVER_VERSION", "two", 1);
+    setenv("REMORA_TEST_RESULT_VERSION", "one", 1);
+    const Outcome rejected = run_campaign(spec);
+    EXPECT_EQ(rejected.exit_code, 1) << rejected.output;
+    expect_sound(3, 0);
+    EXPECT_EQ(jobs_with_status("failed"), "3");
+    EXPECT_NE(error_of("failed").find("not the expected two"), std::string::npos)
+        << error_of("failed");
+    setenv("REMORA_TEST_RESULT_VERSION", "two", 1);
+    const Outcome retried = run_campaign(spec, "--retry-failed");
+    unsetenv("REMORA_TEST_SOLVER_VERSION");
+    unsetenv("REMORA_TEST_RESULT_VERSION");
+    EXPECT_EQ(retried.exit_code, 0) << retried.output;
+    expect_sound(3, 3);
+    EXPECT_EQ(solver_calls(), 6);
+}
+
 TEST_F(CampaignFaults, JobBeyondTheMemoryLimitIsRecordedAsOutOfMemory) {
     // The stand-in notes the limit it runs under (KiB); the real solver it execs inherits it.
     write_wrapper("[ \"$1\" = run ] && ulimit -v >> '" + (directory / "limits").string() + "'\n");
