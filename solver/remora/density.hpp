@@ -23,7 +23,8 @@ void compute_density(Particles& particles, const NeighbourList& neighbours, cons
                      const ActiveSet& active);
 
 // Pearce et al. (1999) in internal energies: a particle with u above hot_energy leaves
-// neighbours with u below cold_energy out of its density.
+// neighbours with u below cold_energy out of its density, and out of the count that sets its h
+// (smoothing_length.hpp), so that its h is the hot phase's.
 struct PhaseDecoupling {
     double hot_energy, cold_energy;
 };

@@ -69,7 +69,8 @@ Simulation::Simulation(const Scene& scene, Particles particles)
 }
 
 bool Simulation::solve_in_list() {
-    return solve_smoothing_lengths_in_list(particles_, scene_.box, scene_.sph, verlet_, active_) &&
+    return solve_smoothing_lengths_in_list(particles_, scene_.box, scene_.sph, verlet_, active_,
+                                           decoupling_) &&
            verlet_.covers(particles_, scene_.box);
 }
 
@@ -83,7 +84,8 @@ void Simulation::find_neighbours() {
         solved = solve_in_list();
     }
     if (!solved) {
-        solve_smoothing_lengths(particles_, scene_.box, scene_.sph, grid_, steps_, active_);
+        solve_smoothing_lengths(particles_, scene_.box, scene_.sph, grid_, steps_, active_,
+                                decoupling_);
         rebuild_list();
     }
     verlet_.select_interacting(particles_, active_, neighbours_);

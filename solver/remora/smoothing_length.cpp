@@ -54,21 +54,39 @@ CountAndSlope count_and_slope(std::span<const double> distances, std::span<const
     return {count_factor * count, -count_factor * slope * inverse_h}; // d w(r/h)/dh
 }
 
-// The masses, which only the mass rule reads (a scene's particles may have none otherwise).
-const double* masses_for(const Particles& particles, const SphConfig& config) {
-    return config.smoothing_length_rule == SmoothingLengthRule::mass ? particles.data(Field::mass)
-                                                                     : nullptr;
-}
+// What weights a neighbour in i's count beyond 1: m_j / m_i under the mass rule, and 0 for a
+// cold neighbour of a hot particle under phase decoupling, whose h is then set by the phase
+// its density sums (density.hpp).
+struct NeighbourWeighting {
+    const double* mass = nullptr;            // the mass rule's, else null
+    const double* internal_energy = nullptr; // phase decoupling's, else null
+    PhaseDecoupling decoupling{};
 
-// The neighbours' weights m_j / m_i under the mass rule; left empty under the count rule.
-template <class Index>
-void collect_weights(const SphConfig& config, const double* mass, std::size_t i,
-                     std::span<const Index> indices, std::vector<double>& weights) {
-    weights.clear();
-    if (config.smoothing_length_rule != SmoothingLengthRule::mass) return;
-    for (const Index j : indices)
-        weights.push_back(mass[j] / mass[i]);
-}
+    static NeighbourWeighting of(const Particles& particles, const SphConfig& config,
+                                 const std::optional<PhaseDecoupling>& decoupling) {
+        NeighbourWeighting weighting;
+        if (config.smoothing_length_rule == SmoothingLengthRule::mass)
+            weighting.mass = particles.data(Field::mass);
+        if (decoupling) {
+            weighting.internal_energy = particles.data(Field::internal_energy);
+            weighting.decoupling = *decoupling;
+        }
+        return weighting;
+    }
+
+    // i's neighbours' weights, left empty where every weight is 1.
+    template <class Index>
+    void collect(std::size_t i, std::span<const Index> indices,
+                 std::vector<double>& weights) const {
+        weights.clear();
+        const bool hot = internal_energy && internal_energy[i] > decoupling.hot_energy;
+        if (!mass && !hot) return;
+        for (const Index j : indices) {
+            const bool left_out = hot && internal_energy[j] < decoupling.cold_energy;
+            weights.push_back(left_out ? 0.0 : mass ? mass[j] / mass[i] : 1.0);
+        }
+    }
+};
 
 // Distances to every particle within radius of i but itself, and those particles.
 void collect_distances(const Particles& particles, const Box& box, const CellGrid& grid,
@@ -136,13 +154,14 @@ enum class Failure { none, not_converged, too_wide };
 // counting on from the iterations already spent.
 Failure solve_wider(const Particles& particles, const Box& box, const CellGrid& grid,
                     const SphConfig& config, std::size_t i, double radius, double& h,
-                    int& iterations, std::vector<double>& distances, std::vector<double>& weights) {
+                    const NeighbourWeighting& weighting, int& iterations,
+                    std::vector<double>& distances, std::vector<double>& weights) {
     thread_local std::vector<std::uint32_t> indices;
     for (;;) {
         if (radius >= grid.max_radius()) return Failure::too_wide;
         radius = std::min(1.5 * radius, grid.max_radius());
         collect_distances(particles, box, grid, i, radius, distances, indices);
-        collect_weights<std::uint32_t>(config, masses_for(particles, config), i, indices, weights);
+        weighting.collect<std::uint32_t>(i, indices, weights);
         const Outcome outcome =
             solve_within(distances, weights, 0.5 * radius, config, h, iterations);
         if (outcome == Outcome::converged) return Failure::none;
@@ -171,9 +190,10 @@ double mean_density_guess(const Particles& particles, const Box& box, const SphC
 
 SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& box,
                                              const SphConfig& config, CellGrid& grid, long step,
-                                             const ActiveSet& active) {
+                                             const ActiveSet& active,
+                                             const std::optional<PhaseDecoupling>& decoupling) {
     auto& h = particles[Field::smoothing_length];
-    const double* mass = masses_for(particles, config);
+    const NeighbourWeighting weighting = NeighbourWeighting::of(particles, config, decoupling);
     const std::size_t count = particles.size();
     const double guess = mean_density_guess(particles, box, config);
     for (auto& value : h)
@@ -206,7 +226,7 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
                     distances.push_back(std::sqrt(block.distance_squared[k]));
                     indices.push_back(block.index[k]);
                 }
-            collect_weights<std::uint32_t>(config, mass, i, indices, weights);
+            weighting.collect<std::uint32_t>(i, indices, weights);
             int iterations = 0;
             Failure outcome = Failure::none;
             switch (solve_within(distances, weights, 0.5 * radius, config, h[i], iterations)) {
@@ -216,8 +236,8 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
                 outcome = Failure::not_converged;
                 break;
             case Outcome::needs_wider_search:
-                outcome = solve_wider(particles, box, grid, config, i, radius, h[i], iterations,
-                                      distances, weights);
+                outcome = solve_wider(particles, box, grid, config, i, radius, h[i], weighting,
+                                      iterations, distances, weights);
             }
             for (int seen = max_iterations.load(); iterations > seen;)
                 max_iterations.compare_exchange_weak(seen, iterations);
@@ -234,12 +254,13 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
 }
 
 bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const SphConfig& config,
-                                     VerletList& list, const ActiveSet& active) {
+                                     VerletList& list, const ActiveSet& active,
+                                     const std::optional<PhaseDecoupling>& decoupling) {
     const double* __restrict x = particles.data(Field::position_x);
     const double* __restrict y = particles.data(Field::position_y);
     const double* __restrict z = particles.data(Field::position_z);
     double* h = particles.data(Field::smoothing_length);
-    const double* mass = masses_for(particles, config);
+    const NeighbourWeighting weighting = NeighbourWeighting::of(particles, config, decoupling);
     const NeighbourList& pairs = list.pairs();
     double* __restrict distance = list.distances();
     const std::size_t count = active.size();
@@ -256,8 +277,7 @@ bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const
             distance[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
         }
         thread_local std::vector<double> weights;
-        collect_weights<std::uint32_t>(config, mass, i, {pairs.indices.data() + begin, end - begin},
-                                       weights);
+        weighting.collect<std::uint32_t>(i, {pairs.indices.data() + begin, end - begin}, weights);
         int iterations = 0;
         solved =
             solved && solve_within({distance + begin, distance + end}, weights, 0.5 * list.reach(i),

@@ -4,13 +4,17 @@
 // the smooth form of "N_SPH neighbours within 2h" (brief, "The SPH scheme"), with self
 // included, floored at h_min; or, under sph.smoothing_length_rule = mass, of its mass-weighted
 // form (4 pi / 3) (2h)^3 sum_j (m_j / m_i) W(r_ij, h) = N_SPH, i.e. (4 pi/3)(2h)^3 rho_i =
-// N_SPH m_i. The root is found by Newton steps safeguarded by bisection.
+// N_SPH m_i. Under phase decoupling a hot particle's count leaves out its cold neighbours, as
+// its density does (density.hpp). The root is found by Newton steps safeguarded by bisection.
 #include "remora/active_set.hpp"
 #include "remora/box.hpp"
+#include "remora/density.hpp"
 #include "remora/neighbours.hpp"
 #include "remora/particles.hpp"
 #include "remora/spec/scene.hpp"
 #include "remora/verlet_list.hpp"
+
+#include <optional>
 
 namespace remora {
 
@@ -22,9 +26,10 @@ struct SmoothingLengthStats {
 // mean density where a value is zero), then rebuilds grid for the new h. Throws NumericalError
 // naming the particle when an iteration does not converge or needs a support wider than the box
 // allows.
-SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& box,
-                                             const SphConfig& config, CellGrid& grid, long step,
-                                             const ActiveSet& active);
+SmoothingLengthStats
+solve_smoothing_lengths(Particles& particles, const Box& box, const SphConfig& config,
+                        CellGrid& grid, long step, const ActiveSet& active,
+                        const std::optional<PhaseDecoupling>& decoupling = std::nullopt);
 
 // The same solve over the pairs of a Verlet list, with no cell search: each root is sought
 // within the reach the list was built with. Records the distance of each active particle's
@@ -32,7 +37,8 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
 // false, with h left at usable starting values, when a root lies beyond that reach or an iteration
 // does not converge; the caller then rebuilds with solve_smoothing_lengths, which reports a real
 // failure.
-bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const SphConfig& config,
-                                     VerletList& list, const ActiveSet& active);
+bool solve_smoothing_lengths_in_list(
+    Particles& particles, const Box& box, const SphConfig& config, VerletList& list,
+    const ActiveSet& active, const std::optional<PhaseDecoupling>& decoupling = std::nullopt);
 
 } // namespace remora

@@ -180,6 +180,61 @@ TEST(IndividualTimeSteps, SlowTheClumpAsGlobalStepsDo) {
     EXPECT_LT(individual_updates, global_updates);
 }
 
+// The two-phase switches of the scheme space (issue 10), which Sod and Sedov cannot exercise:
+// phase decoupling (Pearce et al. 1999) takes the clump out of the hot particles' densities,
+// and the clump's temperature floor holds it at 1e4 K; forces stay pairwise, so momentum is
+// conserved to round-off.
+TEST(TwoPhaseSwitches, DecouplingWithTheFloorKeepsMomentumAndTheClumpCold) {
+    auto largest_hot_density = [](const Simulation& simulation) {
+        const Particles& particles = simulation.particles();
+        double largest = 0.0;
+        for (std::size_t i = 0; i < particles.size(); ++i)
+            if (particles[Field::phase][i] == 0.0)
+                largest = std::max(largest, particles[Field::density][i]);
+        return largest;
+    };
+    Scene scene = small_drag_scene();
+    auto& drag = std::get<DragInitialConditions>(scene.initial_conditions);
+    drag.clump.preparation = ClumpPreparation::temperature_floor;
+    const double coupled =
+        largest_hot_density(Simulation(scene, assemble_initial_conditions(scene)));
+    scene.sph.decoupling.type = DecouplingType::pearce1999;
+    scene.integrator.t_end = 0.3 / units::internal_time_gyr;
+    Simulation simulation(scene, assemble_initial_conditions(scene));
+    const double decoupled = largest_hot_density(simulation);
+    const ConservedTotals before = conserved_totals(simulation.particles());
+    integrate(simulation);
+    const ConservedTotals after = conserved_totals(simulation.particles());
+    const double change =
+        std::hypot(after.momentum[0] - before.momentum[0], after.momentum[1] - before.momentum[1],
+                   after.momentum[2] - before.momentum[2]);
+    std::printf("largest hot density %.4g coupled, %.4g decoupled; |dP| / sum m|v| = %.2e\n",
+                coupled, decoupled, change / before.momentum_scale);
+    // Coupled, a hot particle beside the clump counts its ~100 particles in its h and its
+    // density; decoupled, it sums the medium alone. Measured 2026-12-13: 4658 coupled, 287
+    // decoupled (the medium's mean is 277); 2774 when only the density sum left the clump out
+    // and the h count did not.
+    EXPECT_LT(decoupled, 0.2 * coupled);
+    EXPECT_LT(change / before.momentum_scale, 1e-12);
+    const double floor = units::internal_energy_from_temperature(
+        drag.clump.temperature, drag.mean_molecular_weight, scene.eos.gamma);
+    const double ceiling = units::internal_energy_from_temperature(
+        drag.clump.cooling_below, drag.mean_molecular_weight, scene.eos.gamma);
+    // Every clump particle is at the floor, or was heated past cooling_below within one step
+    // (stripped into the hot flow), where the floor lets it go.
+    const Particles& particles = simulation.particles();
+    int at_floor = 0, clump = 0;
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        if (particles[Field::phase][i] != 1.0) continue;
+        const double u = particles[Field::internal_energy][i];
+        EXPECT_TRUE(u == floor || u >= ceiling) << "clump particle " << i << ": u = " << u;
+        at_floor += u == floor;
+        ++clump;
+    }
+    std::printf("%d of %d clump particles at the floor\n", at_floor, clump);
+    EXPECT_GE(at_floor, 9 * clump / 10);
+}
+
 // Hard cases run without numerical failure and conserve momentum.
 void run_hard_case(Scene scene, const char* label) {
     scene.integrator.t_end = 0.2 / units::internal_time_gyr;
