@@ -414,6 +414,16 @@ def subsonic_section(space, lines):
                         "removes it", "share removed", "wall ×"], rows))
 
 
+def versions(space):
+    """{solver version: how many distinct runs it made}."""
+    runs = {run.job_id: run for cell in space.runs.values() for run in cell.values()}
+    runs.update({run.job_id: run for table in space.tables.values() for run in table.values()})
+    counts = {}
+    for run in runs.values():
+        counts[run.solver_version] = counts.get(run.solver_version, 0) + 1
+    return counts
+
+
 def section(database, figures, out, heading="##"):
     """The "What sets the drag" section as Markdown lines, for a document written to out."""
     space = SchemeSpace(database)
@@ -424,9 +434,9 @@ def section(database, figures, out, heading="##"):
     lines.append("Each SPH choice of issue 10, switched alone from the paper's default in the "
                  "three x1 regimes, free deceleration to 1.5 Gyr, three clump positions in one "
                  "glass; then the two that moved R_eff most, crossed; then the closest "
-                 "combination over the paper's 18 cells. Solver versions: "
-                 + ", ".join(sorted({run.solver_version for cell in space.runs.values()
-                                     for run in cell.values()})) + ".\n")
+                 "combination over the paper's 18 cells. Solver versions (distinct runs): "
+                 + ", ".join(f"{version} ({count})"
+                             for version, count in sorted(versions(space).items())) + ".\n")
     chart = Path(figures) / tornado(space, figures)
     lines.append(f"![What sets the drag: tornado chart]({os.path.relpath(chart, Path(out).parent)})"
                  "\n")
