@@ -78,15 +78,15 @@ TYPED_TEST(PairSymmetry, SymmetricFormMatchesOneSidedTwins) {
     for (const PairOption& option : pair_options) {
         SCOPED_TRACE(option.name);
         std::mt19937_64 random(3);
-        const PairParameters& viscosity = option.parameters;
+        const PairParameters& parameters = option.parameters;
         int interacting = 0;
         for (int trial = 0; trial < 2000; ++trial) {
             RandomPair p = random_pair(random);
             if (!option.grad_h) p.i.grad_h_factor = p.j.grad_h_factor = 1.0;
-            const PairResult on_i = interact_one_sided<TypeParam>(p.forward, p.i, p.j, viscosity);
-            const PairResult on_j = interact_one_sided<TypeParam>(p.reverse, p.j, p.i, viscosity);
+            const PairResult on_i = interact_one_sided<TypeParam>(p.forward, p.i, p.j, parameters);
+            const PairResult on_j = interact_one_sided<TypeParam>(p.reverse, p.j, p.i, parameters);
             const SymmetricPairResult both =
-                interact_symmetric<TypeParam>(p.forward, p.i, p.j, viscosity);
+                interact_symmetric<TypeParam>(p.forward, p.i, p.j, parameters);
             EXPECT_EQ(both.on_i.ax, on_i.ax);
             EXPECT_EQ(both.on_i.du, on_i.du);
             EXPECT_EQ(both.on_j.ax, on_j.ax);
