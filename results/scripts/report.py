@@ -561,8 +561,8 @@ def main():
         flow_figures(report, points)
     scheme_section(report)
     if Path(arguments.scheme_db).exists():
-        for line in scheme_space.section(study.Database(arguments.scheme_db), arguments.figures,
-                                         arguments.out):
+        space = scheme_space.SchemeSpace(study.Database(arguments.scheme_db))
+        for line in scheme_space.section(space, arguments.figures, arguments.out):
             report.add(line)
     else:
         report.add("## What sets the drag\n")

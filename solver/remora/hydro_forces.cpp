@@ -49,23 +49,29 @@ HydroArrays arrays_of(Particles& particles, const Scene& scene) {
             scene.viscosity.alpha};
 }
 
-HydroSide side_of(const HydroArrays& a, std::size_t k) {
+// The study's scheme reads only the first six fields; the scheme switches (an evolving alpha,
+// grad-h terms, pressure-energy SPH, conduction) read the rest, so that the default pair loop
+// loads no more per neighbour than it did before them.
+template <bool Switches> HydroSide side_of(const HydroArrays& a, std::size_t k) {
     const double switch_factor = a.balsara ? a.balsara[k] : 1.0;
-    return {a.mass[k],
-            a.h[k],
-            a.density[k],
-            a.pressure[k],
-            a.sound_speed[k],
-            a.alpha ? switch_factor * (a.alpha[k] / a.alpha_max) : switch_factor,
-            a.internal_energy[k],
-            a.grad_h_factor ? a.grad_h_factor[k] : 1.0,
-            a.energy_density ? a.energy_density[k] : 0.0};
+    if constexpr (!Switches)
+        return {a.mass[k], a.h[k], a.density[k], a.pressure[k], a.sound_speed[k], switch_factor};
+    else
+        return {a.mass[k],
+                a.h[k],
+                a.density[k],
+                a.pressure[k],
+                a.sound_speed[k],
+                a.alpha ? switch_factor * (a.alpha[k] / a.alpha_max) : switch_factor,
+                a.internal_energy[k],
+                a.grad_h_factor ? a.grad_h_factor[k] : 1.0,
+                a.energy_density ? a.energy_density[k] : 0.0};
 }
 
 // Each particle gathers what its neighbours exert on it: no two threads write one particle.
 // The one-sided form gives the same bits as the symmetric one, so momentum balances exactly
 // when both particles of a pair are active.
-template <class Symmetrisation>
+template <class Symmetrisation, bool Switches>
 std::uint64_t accumulate(const HydroArrays& a, const ActiveSet& active, const Box& box,
                          const NeighbourList& neighbours, const PairParameters& parameters) {
     std::uint64_t interactions = 0;
@@ -73,7 +79,7 @@ std::uint64_t accumulate(const HydroArrays& a, const ActiveSet& active, const Bo
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : interactions)
     for (std::size_t n = 0; n < count; ++n) {
         const std::size_t i = active[n];
-        const HydroSide self = side_of(a, i);
+        const HydroSide self = side_of<Switches>(a, i);
         double ax = 0.0, ay = 0.0, az = 0.0, du = 0.0, max_mu = 0.0;
         for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k) {
             const std::uint32_t j = neighbours.indices[k];
@@ -84,8 +90,8 @@ std::uint64_t accumulate(const HydroArrays& a, const ActiveSet& active, const Bo
                                     a.vy[i] - a.vy[j],
                                     a.vz[i] - a.vz[j],
                                     neighbours.distances[k]};
-            const PairResult result =
-                interact_one_sided<Symmetrisation>(pair, self, side_of(a, j), parameters);
+            const PairResult result = interact_one_sided<Symmetrisation, Switches>(
+                pair, self, side_of<Switches>(a, j), parameters);
             ax += result.ax;
             ay += result.ay;
             az += result.az;
@@ -114,8 +120,12 @@ std::uint64_t compute_hydro_forces(Particles& particles, const Box& box,
         scene.sph.formulation == Formulation::pressure_energy,
         scene.eos.gamma,
         scene.sph.conduction.type == ConductionType::price2008 ? scene.sph.conduction.alpha : 0.0};
+    const bool switches = arrays.alpha || arrays.grad_h_factor || arrays.energy_density ||
+                          parameters.conduction_alpha > 0.0 || parameters.viscosity.signal_velocity;
     return with_force_kernel(scene.sph, [&](auto policy) {
-        return accumulate<decltype(policy)>(arrays, active, box, neighbours, parameters);
+        using Policy = decltype(policy);
+        return switches ? accumulate<Policy, true>(arrays, active, box, neighbours, parameters)
+                        : accumulate<Policy, false>(arrays, active, box, neighbours, parameters);
     });
 }
 

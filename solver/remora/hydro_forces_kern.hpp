@@ -11,6 +11,8 @@
 //     or becomes (gamma - 1) u_i u_j / q_i in pressure-energy SPH (Saitoh & Makino 2013);
 //   - Pi_ij may be the signal-velocity form -(alpha/2) v_sig w_ij / rhō_ij (Monaghan 1997);
 //   - du_i/dt may gain Price's (2008) conduction, alpha_u v_u (u_i - u_j) / rhō_ij dW̄/dr.
+// Switches = false compiles the switches out, for the study's scheme (the default): the same
+// bits, without their branches in the pair loop.
 // The one-sided form (what i receives from j) sits beside the symmetric form (both at once),
 // as in SWIFT; tests check that they agree and that F_ij = -F_ji.
 #include "remora/kernel.hpp"
@@ -71,12 +73,12 @@ struct PairTerms {
 };
 
 // Pi_ij for an approaching pair (v_ij . r_ij < 0); terms.mu is set for the Courant condition.
-template <class Symmetrisation>
+template <class Symmetrisation, bool Switches>
 inline double viscous_pressure(const PairGeometry& pair, const HydroSide& i, const HydroSide& j,
                                const ViscosityParameters& viscosity, PairTerms& terms) {
     const double mean_density = 0.5 * (i.density + j.density);
     const double switch_factor = 0.5 * (i.viscosity_factor + j.viscosity_factor);
-    if (viscosity.signal_velocity) {
+    if (Switches && viscosity.signal_velocity) {
         const double w = terms.v_dot_r / pair.r; // r > 0 when the pair approaches
         terms.mu = w;
         const double signal_velocity = i.sound_speed + j.sound_speed - 3.0 * w;
@@ -90,7 +92,7 @@ inline double viscous_pressure(const PairGeometry& pair, const HydroSide& i, con
            mean_density;
 }
 
-template <class Symmetrisation>
+template <class Symmetrisation, bool Switches>
 inline PairTerms pair_terms(const PairGeometry& pair, const HydroSide& i, const HydroSide& j,
                             const PairParameters& parameters) {
     const double r = pair.r;
@@ -104,8 +106,9 @@ inline PairTerms pair_terms(const PairGeometry& pair, const HydroSide& i, const 
     }
     terms.v_dot_r = pair.dvx * pair.dx + pair.dvy * pair.dy + pair.dvz * pair.dz;
     if (terms.v_dot_r < 0.0)
-        terms.viscosity = viscous_pressure<Symmetrisation>(pair, i, j, parameters.viscosity, terms);
-    if (parameters.conduction_alpha > 0.0) {
+        terms.viscosity =
+            viscous_pressure<Symmetrisation, Switches>(pair, i, j, parameters.viscosity, terms);
+    if (Switches && parameters.conduction_alpha > 0.0) {
         // Price (2008): |P_i - P_j| and u_i - u_j change sign exactly with the pair's order.
         const double mean_density = 0.5 * (i.density + j.density);
         const double signal_velocity = std::sqrt(std::abs(i.pressure - j.pressure) / mean_density);
@@ -118,8 +121,10 @@ inline PairTerms pair_terms(const PairGeometry& pair, const HydroSide& i, const 
 
 // P_i/rho_i^2 with its grad-h factor, or (gamma - 1) u_i u_j / q_i in pressure-energy SPH: the
 // same function gives j's term with the arguments exchanged, so the pair stays antisymmetric.
+template <bool Switches>
 inline double pressure_term(const HydroSide& own, const HydroSide& other,
                             const PairParameters& parameters) {
+    if constexpr (!Switches) return own.pressure / (own.density * own.density);
     if (parameters.pressure_energy)
         return (parameters.gamma - 1.0) * own.internal_energy * other.internal_energy /
                own.energy_density;
@@ -153,12 +158,12 @@ inline double heating(const PairTerms& terms, double own_pressure, double own_gr
 }
 
 // What i receives from j.
-template <class Symmetrisation>
+template <class Symmetrisation, bool Switches = true>
 inline PairResult interact_one_sided(const PairGeometry& pair, const HydroSide& i,
                                      const HydroSide& j, const PairParameters& parameters) {
-    const PairTerms terms = pair_terms<Symmetrisation>(pair, i, j, parameters);
-    const double pressure_i = pressure_term(i, j, parameters);
-    const double pressure_j = pressure_term(j, i, parameters);
+    const PairTerms terms = pair_terms<Symmetrisation, Switches>(pair, i, j, parameters);
+    const double pressure_i = pressure_term<Switches>(i, j, parameters);
+    const double pressure_j = pressure_term<Switches>(j, i, parameters);
     // Same association of products as interact_symmetric, so both agree bit for bit.
     const double momentum = -j.mass * force_factor<Symmetrisation>(terms, pressure_i, pressure_j);
     return {momentum * pair.dx, momentum * pair.dy, momentum * pair.dz,
@@ -169,13 +174,13 @@ inline PairResult interact_one_sided(const PairGeometry& pair, const HydroSide& 
 
 // Both sides at once; the reverse geometry is the exact negation, so on_j equals
 // interact_one_sided(reversed, j, i).
-template <class Symmetrisation>
+template <class Symmetrisation, bool Switches = true>
 inline SymmetricPairResult interact_symmetric(const PairGeometry& pair, const HydroSide& i,
                                               const HydroSide& j,
                                               const PairParameters& parameters) {
-    const PairTerms terms = pair_terms<Symmetrisation>(pair, i, j, parameters);
-    const double pressure_i = pressure_term(i, j, parameters);
-    const double pressure_j = pressure_term(j, i, parameters);
+    const PairTerms terms = pair_terms<Symmetrisation, Switches>(pair, i, j, parameters);
+    const double pressure_i = pressure_term<Switches>(i, j, parameters);
+    const double pressure_j = pressure_term<Switches>(j, i, parameters);
     const double common = force_factor<Symmetrisation>(terms, pressure_i, pressure_j);
     const double abs_mu = std::abs(terms.mu);
     // -v_ij . r_ij = v_ji . r_ji: j's heating takes the same product.

@@ -111,6 +111,24 @@ TYPED_TEST(PairSymmetry, SymmetricFormMatchesOneSidedTwins) {
     }
 }
 
+// The study's scheme compiled without the switches gives the bits the switches' path gives
+// with every switch off.
+TYPED_TEST(PairSymmetry, StudyPathMatchesTheSwitchesPath) {
+    std::mt19937_64 random(5);
+    const PairParameters study{{1.0, 2.0, 0.01}};
+    for (int trial = 0; trial < 2000; ++trial) {
+        RandomPair p = random_pair(random);
+        p.i.grad_h_factor = p.j.grad_h_factor = 1.0;
+        const PairResult lean = interact_one_sided<TypeParam, false>(p.forward, p.i, p.j, study);
+        const PairResult full = interact_one_sided<TypeParam, true>(p.forward, p.i, p.j, study);
+        EXPECT_EQ(lean.ax, full.ax);
+        EXPECT_EQ(lean.ay, full.ay);
+        EXPECT_EQ(lean.az, full.az);
+        EXPECT_EQ(lean.du, full.du);
+        EXPECT_EQ(lean.abs_mu, full.abs_mu);
+    }
+}
+
 TEST(Symmetrisation, MeansAreSymmetricAndOrdered) {
     const double h_i = 0.3, h_j = 1.7;
     EXPECT_EQ(ArithmeticMean::smoothing_length(h_i, h_j),
