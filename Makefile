@@ -86,8 +86,11 @@ vectorisation: build
 # git). QUICK=1 runs one seed and three Mach points per medium into results/quick/ instead.
 PYTHON := /usr/bin/python3
 CAMPAIGN := $(BUILD_DIR)/campaign/campaign
-STUDY_CAMPAIGNS := table2 table3 mach_scan symmetrisation symmetrisation_free clump_profile \
-	scheme_choices
+# Each campaign of the study runs under the study's h rule (neighbour_count), and those the
+# report's "The smoothing-length rule" compares also under the kernel-weighted count, through
+# their *_weighted_count twins (campaign/specs/, "extends").
+RULE_CAMPAIGNS := table2 table3 mach_scan symmetrisation symmetrisation_free clump_profile
+STUDY_CAMPAIGNS := $(foreach spec,$(RULE_CAMPAIGNS),$(spec) $(spec)_weighted_count) scheme_choices
 ifdef QUICK
 RESULTS := results/quick
 ONLY_table2 := --only 'seed=[1]'
@@ -109,9 +112,10 @@ reproduce: build
 campaigns: build
 	mkdir -p $(RESULTS)/runs
 	$(BUILD_DIR)/solver/solver run solver/scenes/sod.json --out $(RESULTS)/runs/sod --overwrite --quiet
-	$(foreach spec,$(STUDY_CAMPAIGNS),$(CAMPAIGN) --db $(DATABASE) run $(spec).json $(ONLY_$(spec)) &&) true
-	$(CAMPAIGN) --db $(DATABASE) table table2.json --csv $(RESULTS)/table2.csv
-	$(CAMPAIGN) --db $(DATABASE) table table3.json --csv $(RESULTS)/table3.csv
+	$(foreach spec,$(STUDY_CAMPAIGNS),$(CAMPAIGN) --db $(DATABASE) run $(spec).json \
+		$(ONLY_$(spec:_weighted_count=)) &&) true
+	$(foreach table,table2 table3 table2_weighted_count table3_weighted_count,\
+		$(CAMPAIGN) --db $(DATABASE) table $(table).json --csv $(RESULTS)/$(table).csv &&) true
 
 figures: deps
 	$(PYTHON) results/scripts/figures.py --db $(DATABASE) --out $(RESULTS)/figures

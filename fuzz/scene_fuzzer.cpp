@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string_view text(reinterpret_cast<const char*>(data), size);
     try {
         const nlohmann::json document = remora::parse_json_text(text, "fuzz input");
-        remora::require_valid(document, "scene", "fuzz input");
+        remora::require_valid_scene(document, "fuzz input");
         const remora::Scene scene = document.get<remora::Scene>();
         remora::check_scene(scene, "fuzz input");
     } catch (const remora::SpecError&) {

@@ -6,7 +6,7 @@ target_include_directories(remora_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(remora_test_support PUBLIC remora_solver)
 # support/solver_process runs the solver binary of this build.
 target_compile_definitions(remora_test_support PRIVATE
-  REMORA_SOLVER_BINARY="$<TARGET_FILE:solver>")
+  REMORA_SOLVER_BINARY="$<TARGET_FILE:solver>" REMORA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # One executable per suite; ctest labels select them (ctest -L unit is the quick loop). Extra
 # arguments go to gtest_discover_tests.

@@ -16,7 +16,7 @@ namespace {
 
 // The scene a grid point describes, resolved exactly as `solver run` would resolve it.
 nlohmann::json resolve_scene(const nlohmann::json& scene, const std::string& source) {
-    require_valid(scene, "scene", source);
+    require_valid_scene(scene, source);
     Scene resolved = scene.get<Scene>();
     check_scene(resolved, source);
     return nlohmann::json(resolved);
@@ -59,6 +59,42 @@ std::string identify(const nlohmann::json& scene, const std::string& source,
     return job_id({{"scene", scene}, {"input_files", contents}});
 }
 
+// The paths a spec writes relative to its own file, as JSON pointers.
+const std::vector<nlohmann::json::json_pointer>& relative_path_fields() {
+    static const std::vector<nlohmann::json::json_pointer> fields = {
+        nlohmann::json::json_pointer("/base_scene"), nlohmann::json::json_pointer("/table/paper")};
+    return fields;
+}
+
+// A spec that extends another is the other with its own fields in place of the other's and
+// the two sets of overrides merged, its own last: the same study under one more setting, as
+// other jobs. Inherited paths are made absolute, so that each stays relative to the file that
+// wrote it.
+nlohmann::json extended_document(const fs::path& file, nlohmann::json document, int depth) {
+    require_valid(document, "campaign", file.string());
+    if (!document.contains("extends")) return document;
+    if (depth >= 8)
+        throw SpecError(file.string() + ": at /extends: more than 8 specs deep (a cycle?)");
+    const fs::path base_file =
+        fs::absolute(file).parent_path() / document.at("extends").get<std::string>();
+    nlohmann::json base = extended_document(
+        base_file, read_json_file(base_file, "campaign (extended by " + file.string() + ")"),
+        depth + 1);
+    for (const auto& field : relative_path_fields())
+        if (base.contains(field))
+            base[field] =
+                (fs::absolute(base_file).parent_path() / base.at(field).get<std::string>())
+                    .lexically_normal()
+                    .string();
+    nlohmann::json overrides = base.value("overrides", nlohmann::json::object());
+    overrides.update(document.value("overrides", nlohmann::json::object()));
+    document.erase("extends");
+    base.update(document);
+    if (!overrides.empty()) base["overrides"] = overrides;
+    require_valid(base, "campaign", file.string() + " (extending " + base_file.string() + ")");
+    return base;
+}
+
 } // namespace
 
 fs::path find_campaign_file(const std::string& name) {
@@ -71,8 +107,7 @@ CampaignSpec load_campaign(const fs::path& file) {
     CampaignSpec spec;
     spec.file = file;
     spec.document = read_json_file(file, "campaign");
-    require_valid(spec.document, "campaign", file.string());
-    const nlohmann::json& document = spec.document;
+    const nlohmann::json document = extended_document(file, spec.document, 0);
     spec.name = document.at("name");
     spec.zip = document.value("zip", false);
     spec.jobs = document.value("jobs", 2);

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+import rule_section
 import scheme_space
 import study
 from study import g, table
@@ -517,8 +518,9 @@ def flow_figures(report, points):
 def scheme_section(report):
     runs = report.database.runs("scheme_choices")
     report.add("## Scheme choices, and how the results move with them\n")
-    report.add("- **N_SPH = 58** (kernel-weighted neighbours within 2h), calibrated to the "
-               "study's h_hot ≈ 0.100–0.105 Mpc for 13 000 particles.\n"
+    report.add("- **N_SPH = 58** neighbours within 2h, counted (the study's rule, 'The "
+               "smoothing-length rule' below), which gives the study's h_hot ≈ 0.100–0.105 Mpc "
+               "for 13 000 particles.\n"
                "- **Density: the gather form** ρ_i = Σ m_j W(r_ij, h_i).\n"
                "- **Overlap rule:** medium particles closer to the clump's centre than its "
                "outermost particle are removed.\n"
@@ -560,6 +562,8 @@ def main():
         remora_section(report, points)
         flow_figures(report, points)
     scheme_section(report)
+    for line in rule_section.section(report.database):
+        report.add(line)
     if Path(arguments.scheme_db).exists():
         space = scheme_space.SchemeSpace(study.Database(arguments.scheme_db))
         for line in scheme_space.section(space, arguments.figures, arguments.out):

@@ -185,9 +185,9 @@ class MachPoint:
         return 0.5 * self.ratio * self.force_error / self.force
 
 
-def mach_points(database):
+def mach_points(database, campaign="mach_scan"):
     points = []
-    for run in database.runs("mach_scan"):
+    for run in database.runs(campaign):
         drag = run.drag
         # The scan's nominal Mach number; the record's, V / c_s, agrees to round-off.
         points.append(MachPoint(run.coordinates["medium"], float(run.coordinates["mach_number"]),
@@ -318,9 +318,13 @@ class ProfilePair:
 
 
 def profile_pairs(database):
+    """The compact clump and the study's Eq. 14 clump of each seed; the campaign's
+    diffuse_core clumps (clump_profile coordinate) are left out."""
     runs = database.runs("clump_profile")
     by_seed = {}
     for run in runs:
+        if run.coordinates.get("clump_profile", "compact") != "compact":
+            continue
         by_seed.setdefault(run.coordinates["seed"], {})[run.coordinates["gravity_law"]] = run
     return [ProfilePair(seed, laws["spline"], laws["repulsive"])
             for seed, laws in sorted(by_seed.items()) if {"spline", "repulsive"} <= set(laws)]

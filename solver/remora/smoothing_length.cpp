@@ -119,10 +119,33 @@ double mean_of(const std::vector<double>& values) {
 
 enum class Outcome { converged, needs_wider_search, failed };
 
+// The study's rule: h is half the distance to the N_SPH-th nearest counted neighbour, then
+// floored. A selection (nth_element) on a copy, so that the distances keep the order of the
+// caller's pair data. The distances hold every particle within 2 h_limit of i, so fewer than
+// N_SPH counted among them means the N_SPH-th lies further out.
+Outcome select_within(std::span<const double> distances, std::span<const double> weights,
+                      double h_limit, const SphConfig& config, double& h) {
+    thread_local std::vector<double> counted; // reused, never shrunk
+    counted.clear();
+    for (std::size_t k = 0; k < distances.size(); ++k)
+        if (weights.empty() || weights[k] > 0.0) counted.push_back(distances[k]);
+    const auto rank = static_cast<std::size_t>(config.neighbours);
+    if (counted.size() < rank) return Outcome::needs_wider_search;
+    const auto nth = counted.begin() + static_cast<std::ptrdiff_t>(rank - 1);
+    std::nth_element(counted.begin(), nth, counted.end());
+    if (0.5 * *nth > h_limit) return Outcome::needs_wider_search;
+    h = std::max(0.5 * *nth, config.h_min);
+    return Outcome::converged;
+}
+
 // Root search on the collected distances. The count rises monotonically with h, so a
 // bisection bracket [low, high] safeguards every Newton step.
 Outcome solve_within(std::span<const double> distances, std::span<const double> weights,
                      double h_limit, const SphConfig& config, double& h, int& iterations) {
+    if (config.smoothing_length_rule == SmoothingLengthRule::neighbour_count) {
+        iterations = 1;
+        return select_within(distances, weights, h_limit, config, h);
+    }
     const double tolerance = config.h_tolerance * config.neighbours;
     double low = 0.0, high = h_limit;
     bool bracketed_above = false; // has a count above the target been seen?

@@ -1,11 +1,16 @@
 #pragma once
-// Smoothing lengths: each h_i is the root of the kernel-weighted neighbour count
-//   N_i(h) = (4 pi / 3) (2h)^3 sum_j W(r_ij, h) = N_SPH,
-// the smooth form of "N_SPH neighbours within 2h" (brief, "The SPH scheme"), with self
-// included, floored at h_min; or, under sph.smoothing_length_rule = mass, of its mass-weighted
-// form (4 pi / 3) (2h)^3 sum_j (m_j / m_i) W(r_ij, h) = N_SPH, i.e. (4 pi/3)(2h)^3 rho_i =
-// N_SPH m_i. Under phase decoupling a hot particle's count leaves out its cold neighbours, as
-// its density does (density.hpp). The root is found by Newton steps safeguarded by bisection.
+// Smoothing lengths under sph.smoothing_length_rule, each floored at h_min:
+// - neighbour_count, the study's rule (brief, "The SPH scheme"): exactly N_SPH other particles
+//   within 2h_i, h_i being half the distance to the N_SPH-th nearest, found by selection;
+// - weighted_count: the root of the kernel-weighted count, its smooth form, self included,
+//   N_i(h) = (4 pi / 3) (2h)^3 sum_j W(r_ij, h) = N_SPH;
+// - mass: the root of its mass-weighted form (4 pi / 3) (2h)^3 sum_j (m_j / m_i) W(r_ij, h) =
+//   N_SPH, i.e. (4 pi/3)(2h)^3 rho_i = N_SPH m_i.
+// Roots are found by Newton steps safeguarded by bisection. Under phase decoupling a hot
+// particle's count leaves out its cold neighbours, as its density does (density.hpp). On a
+// Verlet list the result is exact under either kind of rule once covers() holds for the new h:
+// every particle within 2h_i is then in i's list (verlet_list.cpp), and both rules depend only
+// on the particles within 2h_i.
 #include "remora/active_set.hpp"
 #include "remora/box.hpp"
 #include "remora/density.hpp"

@@ -38,19 +38,25 @@ TEST(ShippedSpecs, EachExpandsIntoItsGrid) {
                                                       {"mach_scan", 16},
                                                       {"symmetrisation", 4},
                                                       {"symmetrisation_free", 12},
-                                                      {"clump_profile", 6},
+                                                      {"clump_profile", 9},
                                                       {"scheme_choices", 4},
                                                       {"speed_drag", 18},
                                                       {"speed_sod", 21},
                                                       {"time_steps", 18},
                                                       {"clump_positions", 9},
-                                                      {"scheme_space", 162},
+                                                      {"scheme_space", 171},
                                                       {"scheme_space_cross", 36},
                                                       {"scheme_space_remedies", 72},
                                                       {"scheme_space_tables", 30},
                                                       {"time_steps_sedov", 2},
                                                       {"time_steps_sod", 2},
-                                                      {"smoke", 4}};
+                                                      {"smoke", 4},
+                                                      {"table2_weighted_count", 27},
+                                                      {"table3_weighted_count", 27},
+                                                      {"mach_scan_weighted_count", 16},
+                                                      {"symmetrisation_weighted_count", 4},
+                                                      {"symmetrisation_free_weighted_count", 12},
+                                                      {"clump_profile_weighted_count", 9}};
     for (const auto& entry : fs::directory_iterator(REMORA_CAMPAIGN_SPECS_DIR)) {
         if (entry.path().extension() != ".json") continue;
         const std::string name = entry.path().stem().string();
@@ -114,6 +120,26 @@ TEST(ShippedSpecs, SchemeSpaceTablesMediaAreTheTablesMedia) {
         scheme.insert({job.scene["initial_conditions"]["medium"]["particles"].get<long>(),
                        job.scene["initial_conditions"]["medium"]["overdensity"].get<double>()});
     EXPECT_EQ(scheme, tables);
+}
+
+// Each *_weighted_count twin ("extends") is its base campaign point for point under the
+// kernel-weighted h rule: the same coordinates, scenes that differ in that field alone, and
+// none of the base's jobs.
+TEST(ShippedSpecs, WeightedCountTwinsAreTheirBaseUnderTheOtherRule) {
+    for (const char* base : {"table2", "table3", "mach_scan", "symmetrisation",
+                             "symmetrisation_free", "clump_profile"}) {
+        const std::vector<Job> study = jobs_of(base);
+        const std::vector<Job> twin = jobs_of(std::string(base) + "_weighted_count");
+        ASSERT_EQ(twin.size(), study.size()) << base;
+        for (std::size_t k = 0; k < study.size(); ++k) {
+            EXPECT_EQ(twin[k].coordinates, study[k].coordinates) << base;
+            EXPECT_EQ(study[k].scene["sph"]["smoothing_length_rule"], "neighbour_count") << base;
+            nlohmann::json expected = study[k].scene;
+            expected["sph"]["smoothing_length_rule"] = "weighted_count";
+            EXPECT_EQ(twin[k].scene, expected) << base << " " << study[k].coordinates;
+            EXPECT_NE(twin[k].id, study[k].id);
+        }
+    }
 }
 
 TEST(ShippedSpecs, MachScanPointsTravelTheSameDistance) {

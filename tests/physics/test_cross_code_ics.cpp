@@ -9,6 +9,8 @@
 #include "remora/spec/scene_file.hpp"
 #include "remora/units.hpp"
 
+#include "support/scenes.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,17 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// drag_mach1.json with a 2000-particle medium and a shorter clump relaxation, in the user's
-// units; glasses cached in /tmp as the other drag tests do.
-Scene user_drag_scene() {
-    setenv("REMORA_GLASS_CACHE", (fs::temp_directory_path() / "remora-test-glass").c_str(), 1);
-    Scene scene = load_scene(REMORA_SOURCE_DIR "/solver/scenes/drag_mach1.json");
-    auto& drag = std::get<DragInitialConditions>(scene.initial_conditions);
-    drag.medium.particles = 2000;
-    drag.clump.relaxation_time = 0.5;
-    scene.output.snapshot_times.clear();
-    return scene;
-}
+using testing::user_drag_scene;
 
 fs::path scratch_file(const char* name) {
     return fs::temp_directory_path() /

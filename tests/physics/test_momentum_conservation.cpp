@@ -28,18 +28,22 @@ double relative_momentum_change(const Scene& scene) {
     return std::sqrt(change) / before.momentum_scale;
 }
 
-class MomentumConservation
-    : public ::testing::TestWithParam<std::tuple<Symmetrisation, DensityForm>> {};
+// Under the study's h rule (neighbour_count) and the kernel-weighted one: h does not enter
+// the antisymmetry, so both conserve momentum to round-off.
+class MomentumConservation : public ::testing::TestWithParam<
+                                 std::tuple<Symmetrisation, DensityForm, SmoothingLengthRule>> {};
 
 TEST_P(MomentumConservation, ToRoundOffOverTwentySteps) {
     Scene scene = testing::periodic_box_scene();
     scene.sph.symmetrisation = std::get<0>(GetParam());
     scene.sph.density_form = std::get<1>(GetParam());
+    scene.sph.smoothing_length_rule = std::get<2>(GetParam());
     scene.sph.neighbours = 40;
     const double relative = relative_momentum_change(scene);
     RecordProperty("relative_momentum_change", std::to_string(relative));
-    std::printf("%s/%s: |dP| / sum m|v| = %.3e\n", to_string(scene.sph.symmetrisation).c_str(),
-                scene.sph.density_form == DensityForm::gather ? "gather" : "symmetric", relative);
+    std::printf("%s/%s/%s: |dP| / sum m|v| = %.3e\n", to_string(scene.sph.symmetrisation).c_str(),
+                scene.sph.density_form == DensityForm::gather ? "gather" : "symmetric",
+                to_string(scene.sph.smoothing_length_rule).c_str(), relative);
     // Round-off of ~1500 x 60 pair terms of O(1) each: well below 1e-12 of sum m|v|.
     EXPECT_LT(relative, 1e-12);
 }
@@ -87,6 +91,7 @@ double momentum_change_with_individual_steps(double courant) {
     scene.sph.neighbours = 40;
     scene.integrator.courant = courant;
     scene.integrator.time_stepping = TimeStepping::individual;
+    scene.sph.smoothing_length_rule = SmoothingLengthRule::weighted_count; // as measured below
     Particles particles = testing::random_hot_particles(scene, 1500, 1.0, 42);
     for (std::size_t i = 0; i < particles.size(); ++i)
         if (particles[Field::position_x][i] < 0.5) particles[Field::internal_energy][i] *= 256.0;
@@ -124,10 +129,13 @@ INSTANTIATE_TEST_SUITE_P(
     EverySymmetrisation, MomentumConservation,
     ::testing::Combine(::testing::Values(Symmetrisation::arithmetic, Symmetrisation::geometric,
                                          Symmetrisation::harmonic, Symmetrisation::kernel_average),
-                       ::testing::Values(DensityForm::gather, DensityForm::symmetric)),
+                       ::testing::Values(DensityForm::gather, DensityForm::symmetric),
+                       ::testing::Values(SmoothingLengthRule::neighbour_count,
+                                         SmoothingLengthRule::weighted_count)),
     [](const auto& info) {
         return to_string(std::get<0>(info.param)) +
-               (std::get<1>(info.param) == DensityForm::gather ? "_gather" : "_symmetric");
+               (std::get<1>(info.param) == DensityForm::gather ? "_gather" : "_symmetric") + "_" +
+               to_string(std::get<2>(info.param));
     });
 
 } // namespace

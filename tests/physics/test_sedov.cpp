@@ -111,6 +111,20 @@ TEST(SedovSplitForceForm, ShockRadiusWithinSevenPercentAndEnergyConserved) {
     check_sedov(scene, 0.07);
 }
 
+// The study's h rule (sph.smoothing_length_rule = neighbour_count) at its own tolerance,
+// 1.25 x the larger error of its run. Measured 2026-12-17: the front lags the similarity
+// solution by -10.91% at t = 0.03 and leads it by +2.43% at 0.05 (the weighted count of
+// sedov.json: within 5% at both), energy drift 2.7e-4, momentum 1.6e-16. A likely cause, not
+// isolated: on the lattice the N_SPH-th neighbour falls inside a shell of equidistant ones, so
+// h steps from shell to shell as the blast deforms it, where the smooth rule moves it
+// continuously, and the early, steep profile is where the half-height front would show that.
+// Tolerance: 13.6% on the radius.
+TEST(SedovNeighbourCountRule, ShockRadiusWithinItsToleranceAndEnergyConserved) {
+    Scene scene = load_scene(REMORA_SOURCE_DIR "/solver/scenes/sedov.json");
+    scene.sph.smoothing_length_rule = SmoothingLengthRule::neighbour_count;
+    check_sedov(scene, 0.136);
+}
+
 // Issue 10's formulations, each at its own tolerances: on the radius, 1.25 x the larger error
 // of its run at t = 0.03 and 0.05 and never below the study's 5%; on energy, 1e-3 unless its
 // drift came within 1.5x of that. Measured 2026-12-12:

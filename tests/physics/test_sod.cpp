@@ -154,6 +154,23 @@ L1Bounds with_margin(const L1Bounds& measured) {
     return {1.25 * measured.density, 1.25 * measured.velocity, 1.25 * measured.pressure};
 }
 
+// The study's h rule (sph.smoothing_length_rule = neighbour_count) at its own tolerances:
+// 1.25 x the L1 errors of its convergence run (2026-12-17, N_SPH = 100, 12 and 18 dense cells
+// across, global steps), given here as measured; energy drift 2.3e-5 / 1.5e-5, star-state P
+// 0.297 / 0.303 (exact 0.294). Each error lies below the weighted count's (sod.json).
+const SchemeVariant neighbour_count_rule{"neighbour_count", [](Scene& scene) {
+                                             scene.sph.smoothing_length_rule =
+                                                 SmoothingLengthRule::neighbour_count;
+                                         }};
+
+TEST(SodNeighbourCountRule, ConvergesToExactSolutionAndConservesEnergy) {
+    const L1Bounds measured_low{1.528e-2, 2.354e-2, 1.865e-2};
+    const L1Bounds measured_high{1.076e-2, 1.670e-2, 1.310e-2};
+    expect_convergence(run_sod(12, std::nullopt, TimeStepping::global, neighbour_count_rule),
+                       run_sod(18, std::nullopt, TimeStepping::global, neighbour_count_rule),
+                       with_margin(measured_low), with_margin(measured_high));
+}
+
 class SodFormulation : public ::testing::TestWithParam<SchemeVariant> {};
 
 TEST_P(SodFormulation, ConvergesToExactSolutionAndConservesEnergy) {

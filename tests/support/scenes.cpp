@@ -1,6 +1,10 @@
 #include "support/scenes.hpp"
 
+#include "remora/spec/scene_file.hpp"
+
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <random>
 
 namespace remora::testing {
@@ -15,6 +19,17 @@ Scene periodic_box_scene(double pressure) {
     region.pressure = pressure;
     scene.initial_conditions = RegionsInitialConditions{1e-3, {region}, {}};
     scene.integrator.max_steps = 1;
+    return scene;
+}
+
+Scene user_drag_scene() {
+    setenv("REMORA_GLASS_CACHE",
+           (std::filesystem::temp_directory_path() / "remora-test-glass").c_str(), 1);
+    Scene scene = load_scene(REMORA_SOURCE_DIR "/solver/scenes/drag_mach1.json");
+    auto& drag = std::get<DragInitialConditions>(scene.initial_conditions);
+    drag.medium.particles = 2000;
+    drag.clump.relaxation_time = 0.5;
+    scene.output.snapshot_times.clear();
     return scene;
 }
 

@@ -8,6 +8,8 @@ const std::vector<SchemeVariant>& single_phase_variants() {
          [](Scene& scene) {
              scene.sph.force_form = ForceForm::split;
              scene.sph.grad_h = true;
+             // Grad-h factors differentiate the h rule: a smooth one (scene_file.cpp).
+             scene.sph.smoothing_length_rule = SmoothingLengthRule::weighted_count;
          }},
         {"signal_velocity_balsara",
          [](Scene& scene) {

@@ -44,6 +44,7 @@ Scene grad_h_scene() {
     scene.sph.neighbours = 40;
     scene.sph.force_form = ForceForm::split;
     scene.sph.grad_h = true;
+    scene.sph.smoothing_length_rule = SmoothingLengthRule::weighted_count; // a smooth rule
     return scene;
 }
 
@@ -72,9 +73,12 @@ TEST_P(GradHFactors, MatchCentralDifferenceOfTheRuleDensity) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Rules, GradHFactors,
-                         ::testing::Values(SmoothingLengthRule::count, SmoothingLengthRule::mass),
+                         ::testing::Values(SmoothingLengthRule::weighted_count,
+                                           SmoothingLengthRule::mass),
                          [](const auto& info) {
-                             return info.param == SmoothingLengthRule::count ? "count" : "mass";
+                             return info.param == SmoothingLengthRule::weighted_count
+                                        ? "weighted_count"
+                                        : "mass";
                          });
 
 TEST(GradHFactors, OneAtTheFloor) {

@@ -134,8 +134,13 @@ void displace(Particles& particles, const Box& box, double length, std::uint64_t
     }
 }
 
+// The smooth rule: under the neighbour count each particle's N_SPH-th neighbour sits exactly
+// at 2h, where "within 2h" is a rounding tie between the list's distances and brute force's
+// (its pair adds nothing: W and dW/dr vanish there). test_neighbour_count_rule.cpp checks
+// that rule on the list.
 SphConfig verlet_test_config() {
     SphConfig config;
+    config.smoothing_length_rule = SmoothingLengthRule::weighted_count;
     config.neighbours = 40;
     config.h_tolerance = 1e-8;
     return config;

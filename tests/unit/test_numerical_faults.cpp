@@ -101,9 +101,11 @@ const std::vector<InjectedFault> injected_faults = {
      at_start,
      at_start,
      "time_step",
-     "fell to 0.00396"},
+     "fell to 0.00404"},
     {"smoothing_length_not_converged",
      [](Scene& scene) {
+         // Only the smooth rules iterate; the study's neighbour count is a selection.
+         scene.sph.smoothing_length_rule = SmoothingLengthRule::weighted_count;
          scene.sph.h_max_iterations = 1;
          scene.sph.h_tolerance = 1e-9;
      },
@@ -251,14 +253,16 @@ protected:
 TEST_F(NumericalFaultThroughSolver, TimeStepBelowFloorExitsThree) {
     const std::string message = run_failing({{"integrator", {{"dt_min", 1.0}}}});
     for (const char* expected : {"error: numerical failure at step 0, particle id ",
-                                 ": time_step fell to 0.00396", "below dt_min = 1 (courant limit)"})
+                                 ": time_step fell to 0.00404", "below dt_min = 1 (courant limit)"})
         EXPECT_NE(message.find(expected), std::string::npos) << "missing '" << expected << "' in:\n"
                                                              << message;
 }
 
 TEST_F(NumericalFaultThroughSolver, UnconvergedSmoothingLengthExitsThree) {
-    const std::string message =
-        run_failing({{"sph", {{"h_max_iterations", 1}, {"h_tolerance", 1e-9}}}});
+    const std::string message = run_failing({{"sph",
+                                              {{"smoothing_length_rule", "weighted_count"},
+                                               {"h_max_iterations", 1},
+                                               {"h_tolerance", 1e-9}}}});
     for (const char* expected : {"error: numerical failure at step 0, particle id ",
                                  ": smoothing_length did not converge in 1 iterations"})
         EXPECT_NE(message.find(expected), std::string::npos) << "missing '" << expected << "' in:\n"

@@ -1,6 +1,7 @@
-// Smoothing lengths: the solved h gives the target kernel-weighted neighbour count to the
-// stated tolerance, respects the floor, and a bounded iteration that cannot converge stops with
-// a message naming the particle.
+// Smoothing lengths under the kernel-weighted rules (weighted_count, mass): the solved h gives
+// the target count to the stated tolerance, respects the floor, and a bounded iteration that
+// cannot converge stops with a message naming the particle. The study's neighbour_count rule
+// has its own tests (test_neighbour_count_rule.cpp).
 #include "remora/health.hpp"
 #include "remora/kernel.hpp"
 #include "remora/simulation.hpp"
@@ -23,6 +24,12 @@ double weighted_count(const Particles& particles, const Box& box, std::size_t i,
     return 32.0 / 3.0 * sum;
 }
 
+Scene weighted_count_scene() {
+    Scene scene = testing::periodic_box_scene();
+    scene.sph.smoothing_length_rule = SmoothingLengthRule::weighted_count;
+    return scene;
+}
+
 Particles prepared(const Scene& scene, std::size_t count) {
     Particles particles = testing::random_hot_particles(scene, count, 0.0, 11);
     for (const Field field : fields_for(scene))
@@ -31,7 +38,7 @@ Particles prepared(const Scene& scene, std::size_t count) {
 }
 
 TEST(SmoothingLength, ReachesTargetCountToTolerance) {
-    Scene scene = testing::periodic_box_scene();
+    Scene scene = weighted_count_scene();
     scene.sph.neighbours = 50;
     scene.sph.h_tolerance = 1e-8;
     Particles particles = prepared(scene, 2000);
@@ -46,10 +53,10 @@ TEST(SmoothingLength, ReachesTargetCountToTolerance) {
     }
 }
 
-// The mass rule, (4 pi/3)(2h)^3 rho_i = N_SPH m_i, on unequal masses; and the count rule's
+// The mass rule, (4 pi/3)(2h)^3 rho_i = N_SPH m_i, on unequal masses; and the weighted count's
 // h exactly where the masses are equal.
 TEST(SmoothingLength, MassRuleHoldsTheMassInTheSupport) {
-    Scene scene = testing::periodic_box_scene();
+    Scene scene = weighted_count_scene();
     scene.sph.neighbours = 50;
     scene.sph.h_tolerance = 1e-8;
     scene.sph.smoothing_length_rule = SmoothingLengthRule::mass;
@@ -70,11 +77,11 @@ TEST(SmoothingLength, MassRuleHoldsTheMassInTheSupport) {
         EXPECT_NEAR(held, 50.0, 50.0 * 1e-8) << "particle " << i;
         differ += std::abs(weighted_count(particles, scene.box, i, h) - 50.0) > 1.0;
     }
-    EXPECT_GT(differ, 10); // with masses in [0.5, 1.5] m, the count rule's h is another
+    EXPECT_GT(differ, 10); // with masses in [0.5, 1.5] m, the weighted count's h is another
 }
 
 TEST(SmoothingLength, MassRuleIsTheCountRuleForEqualMasses) {
-    Scene scene = testing::periodic_box_scene();
+    Scene scene = weighted_count_scene();
     scene.sph.neighbours = 50;
     Particles counted = prepared(scene, 2000);
     for (double& mass : counted[Field::mass])
@@ -88,7 +95,7 @@ TEST(SmoothingLength, MassRuleIsTheCountRuleForEqualMasses) {
 }
 
 TEST(SmoothingLength, FloorIsRespected) {
-    Scene scene = testing::periodic_box_scene();
+    Scene scene = weighted_count_scene();
     scene.sph.neighbours = 40;
     scene.sph.h_min = 0.09; // above most solutions for 2000 particles in a unit box
     Particles particles = prepared(scene, 2000);
@@ -108,7 +115,7 @@ TEST(SmoothingLength, FloorIsRespected) {
 }
 
 TEST(SmoothingLength, NonConvergenceStopsNamingTheParticle) {
-    Scene scene = testing::periodic_box_scene();
+    Scene scene = weighted_count_scene();
     scene.sph.h_max_iterations = 1;
     Particles particles = prepared(scene, 500);
     CellGrid grid;

@@ -14,9 +14,12 @@ std::unique_ptr<GravityModule> GravityModule::create(const Scene& scene) {
 GravityModule::GravityModule(const Scene& scene) : box_(scene.box), type_(scene.gravity.type) {
     const double gravitational_constant = units::gravitational_constant(scene.units);
     direct_.gravitational_constant = gravitational_constant;
-    direct_.softening = scene.gravity.softening;
     direct_.law =
         scene.gravity.law == SofteningLaw::spline ? PairLaw::spline : PairLaw::repulsive_core;
+    // Eq. 14's length may differ from the spline's (a diffuse_core clump's, ic/clump.hpp).
+    direct_.softening = direct_.law == PairLaw::spline
+                            ? scene.gravity.softening
+                            : scene.gravity.softening * scene.gravity.repulsion_scale;
     direct_.repulsive_core = {scene.gravity.repulsion_a, scene.gravity.repulsion_n};
     if (type_ == GravityType::periodic)
         periodic_.emplace(box_, scene.gravity.mesh, gravitational_constant,

@@ -1,5 +1,6 @@
 #include "remora/ic/clump.hpp"
 
+#include "remora/gravity/softening.hpp"
 #include "remora/run.hpp"
 #include "remora/simulation.hpp"
 #include "remora/units.hpp"
@@ -16,7 +17,8 @@ namespace {
 // into equilibrium well before the relaxation ends.
 constexpr double damping_time_fraction = 0.1;
 
-// The clump alone in open space, under self-gravity, with the scene's SPH scheme.
+// The clump alone in open space, under self-gravity, with the scene's SPH scheme. A
+// diffuse_core clump relaxes as the compact one does, under the spline law.
 Scene isolation_scene(const Scene& scene, const ClumpConfig& clump) {
     Scene isolated;
     isolated.name = scene.name + "_clump";
@@ -29,6 +31,7 @@ Scene isolation_scene(const Scene& scene, const ClumpConfig& clump) {
     isolated.integrator.t_end = clump.relaxation_time;
     isolated.gravity = scene.gravity;
     isolated.gravity.type = GravityType::clump;
+    if (clump.profile == ClumpProfile::diffuse_core) isolated.gravity.law = SofteningLaw::spline;
     return isolated;
 }
 
@@ -76,19 +79,111 @@ void centre(Particles& particles) {
         }
 }
 
+double distance_from_origin(const Particles& particles, std::size_t i) {
+    return std::hypot(particles[Field::position_x][i], particles[Field::position_y][i],
+                      particles[Field::position_z][i]);
+}
+
+void scale_position(Particles& particles, std::size_t i, double factor) {
+    for (const Field x : {Field::position_x, Field::position_y, Field::position_z})
+        particles[x][i] *= factor;
+}
+
 ClumpReport measure(const Particles& particles, long steps) {
     std::vector<double> radii;
     for (std::size_t i = 0; i < particles.size(); ++i)
-        radii.push_back(std::hypot(particles[Field::position_x][i], particles[Field::position_y][i],
-                                   particles[Field::position_z][i]));
+        radii.push_back(distance_from_origin(particles, i));
     std::sort(radii.begin(), radii.end());
     const auto& density = particles[Field::density];
     const auto& h = particles[Field::smoothing_length];
-    double mean_h = 0.0;
+    ClumpReport report;
+    report.radius = radii.back();
+    report.half_mass_radius = radii[radii.size() / 2];
+    report.central_density = *std::max_element(density.begin(), density.end());
     for (const double value : h)
-        mean_h += value / static_cast<double>(h.size());
-    return {radii.back(), radii[radii.size() / 2],
-            *std::max_element(density.begin(), density.end()), mean_h, steps};
+        report.mean_smoothing_length += value / static_cast<double>(h.size());
+    report.steps = steps;
+    return report;
+}
+
+// The diffuse core: the particles, centred, keep their directions and their order in radius,
+// and the k-th innermost of N moves to R ((k + 1/2) / (N - 1/2))^(1/3), where a uniform sphere
+// of radius R encloses k + 1/2 particles' mass (the clump's particles are of equal mass), scaled
+// so that the outermost stays at R. Spreading moves the centre of mass a little; the clump is
+// centred again and scaled back to R, which keeps the centre.
+void spread_core(Particles& particles, double outer_radius) {
+    const std::size_t count = particles.size();
+    std::vector<double> radius(count);
+    std::vector<std::size_t> order(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        radius[i] = distance_from_origin(particles, i);
+        order[i] = i;
+    }
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return radius[a] < radius[b]; });
+    const double last = static_cast<double>(count) - 0.5;
+    for (std::size_t k = 0; k < count; ++k) {
+        const std::size_t i = order[k];
+        const double target = outer_radius * std::cbrt((static_cast<double>(k) + 0.5) / last);
+        scale_position(particles, i, target / radius[i]);
+    }
+    centre(particles);
+    double outermost = 0.0;
+    for (std::size_t i = 0; i < count; ++i)
+        outermost = std::max(outermost, distance_from_origin(particles, i));
+    for (std::size_t i = 0; i < count; ++i)
+        scale_position(particles, i, outer_radius / outermost);
+}
+
+// The sum over pairs of r_ij . F_ij / G under Eq. 14 at the given length, positive where the
+// pairs push the clump apart, and the sum of |r_ij . F_ij| / G, for the ratio.
+struct PairVirial {
+    double sum = 0.0;
+    double magnitude = 0.0;
+};
+
+PairVirial pair_virial(const Particles& particles, const GravityConfig& gravity, double length) {
+    const gravity::RepulsiveCore law{length, {gravity.repulsion_a, gravity.repulsion_n}};
+    const auto& mass = particles[Field::mass];
+    PairVirial virial;
+    for (std::size_t i = 0; i < particles.size(); ++i)
+        for (std::size_t j = i + 1; j < particles.size(); ++j) {
+            const double dx = particles[Field::position_x][i] - particles[Field::position_x][j];
+            const double dy = particles[Field::position_y][i] - particles[Field::position_y][j];
+            const double dz = particles[Field::position_z][i] - particles[Field::position_z][j];
+            const double squared = dx * dx + dy * dy + dz * dz;
+            // The pair force is -G m_i m_j g(r) r_ij, so r_ij . F_ij = -G m_i m_j g(r) r^2.
+            const double term = -mass[i] * mass[j] * law.force_factor(std::sqrt(squared)) * squared;
+            virial.sum += term;
+            virial.magnitude += std::abs(term);
+        }
+    return virial;
+}
+
+// Long lengths make every pair repel (U_g' > 0 near x = 0 for a < 1) and short ones make
+// every pair attract (U_g -> 1/x), so the balancing length is bracketed by these multiples of
+// the clump's radius; 60 halvings of the bracket in log length go past double precision.
+constexpr double equilibrium_bracket = 1e3;
+constexpr int equilibrium_bisections = 60;
+
+DiffuseCoreReport balance(const Particles& particles, const GravityConfig& gravity,
+                          double compact_half_mass_radius, double outer_radius) {
+    DiffuseCoreReport report;
+    report.compact_half_mass_radius = compact_half_mass_radius;
+    const PairVirial virial =
+        pair_virial(particles, gravity, gravity.softening * gravity.repulsion_scale);
+    report.virial_ratio = virial.magnitude > 0.0 ? virial.sum / virial.magnitude : 0.0;
+    double shorter = outer_radius / equilibrium_bracket;
+    double longer = outer_radius * equilibrium_bracket;
+    if (!(pair_virial(particles, gravity, shorter).sum < 0.0 &&
+          pair_virial(particles, gravity, longer).sum > 0.0))
+        return report;
+    for (int step = 0; step < equilibrium_bisections; ++step) {
+        const double middle = std::sqrt(shorter * longer);
+        (pair_virial(particles, gravity, middle).sum > 0.0 ? longer : shorter) = middle;
+    }
+    report.equilibrium_repulsion_scale = std::sqrt(shorter * longer) / gravity.softening;
+    return report;
 }
 
 } // namespace
@@ -116,6 +211,17 @@ RelaxedClump make_clump(const Scene& scene, const ClumpConfig& clump,
     RelaxedClump relaxed{simulation.particles(), {}};
     centre(relaxed.particles);
     relaxed.report = measure(relaxed.particles, simulation.steps());
+    if (clump.profile == ClumpProfile::compact) return relaxed;
+
+    const ClumpReport compact = relaxed.report;
+    spread_core(relaxed.particles, compact.radius);
+    // Densities and smoothing lengths of the spread clump, for its record and as the run's
+    // first guess of h.
+    const Simulation spread(isolated, std::move(relaxed.particles));
+    relaxed.particles = spread.particles();
+    relaxed.report = measure(relaxed.particles, compact.steps);
+    relaxed.report.diffuse_core =
+        balance(relaxed.particles, scene.gravity, compact.half_mass_radius, compact.radius);
     return relaxed;
 }
 

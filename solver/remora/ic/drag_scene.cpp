@@ -65,35 +65,55 @@ ClumpReport measure_placed_clump(const Particles& clump, const Vector3& centre, 
         mean_h += clump[Field::smoothing_length][i] / static_cast<double>(clump.size());
     }
     std::sort(radii.begin(), radii.end());
-    return {radii.back(), radii[radii.size() / 2], std::numeric_limits<double>::quiet_NaN(), mean_h,
-            0};
+    ClumpReport report;
+    report.radius = radii.back();
+    report.half_mass_radius = radii[radii.size() / 2];
+    report.central_density = std::numeric_limits<double>::quiet_NaN();
+    report.mean_smoothing_length = mean_h;
+    return report;
 }
 
 nlohmann::json file_or_null(const std::string& file) {
     return file.empty() ? nlohmann::json() : nlohmann::json(file);
 }
 
+template <class T> nlohmann::json value_or_null(const std::optional<T>& value) {
+    return value ? nlohmann::json(*value) : nlohmann::json();
+}
+
+nlohmann::json clump_record(const ClumpReport& clump) {
+    nlohmann::json record = {{"radius", clump.radius},
+                             {"half_mass_radius", clump.half_mass_radius},
+                             {"central_density", clump.central_density},
+                             {"mean_smoothing_length", clump.mean_smoothing_length},
+                             {"relaxation_steps", clump.steps}};
+    if (const auto& diffuse = clump.diffuse_core)
+        record["diffuse_core"] = {
+            {"compact_half_mass_radius", diffuse->compact_half_mass_radius},
+            {"virial_ratio", diffuse->virial_ratio},
+            {"equilibrium_repulsion_scale", value_or_null(diffuse->equilibrium_repulsion_scale)}};
+    return record;
+}
+
 } // namespace
 
 nlohmann::json to_json(const DragSceneReport& report) {
-    return {{"glass",
-             {{"density_scatter", report.glass.density_scatter},
-              {"neighbour_mean", report.glass.neighbour_mean},
-              {"neighbour_spread", report.glass.neighbour_spread},
-              {"relaxation_steps", report.glass.steps},
-              {"from_cache", report.glass.from_cache}}},
-            {"clump",
-             {{"radius", report.clump.radius},
-              {"half_mass_radius", report.clump.half_mass_radius},
-              {"central_density", report.clump.central_density},
-              {"mean_smoothing_length", report.clump.mean_smoothing_length},
-              {"relaxation_steps", report.clump.steps}}},
-            {"medium_particles", report.medium_particles},
-            {"removed_medium_particles", report.removed_medium_particles},
-            {"medium_particle_mass", report.medium_particle_mass},
-            {"medium_density", report.medium_density},
-            {"medium_file", file_or_null(report.medium_file)},
-            {"clump_file", file_or_null(report.clump_file)}};
+    return {
+        {"glass",
+         {{"density_scatter", report.glass.density_scatter},
+          {"neighbour_mean", report.glass.neighbour_mean},
+          {"neighbour_spread", report.glass.neighbour_spread},
+          {"relaxation_steps", report.glass.steps},
+          {"from_cache", report.glass.from_cache}}},
+        {"clump", clump_record(report.clump)},
+        {"medium_particles", report.medium_particles},
+        {"removed_medium_particles", report.removed_medium_particles},
+        {"medium_particle_mass", report.medium_particle_mass},
+        {"medium_density", report.medium_density},
+        {"medium_file", file_or_null(report.medium_file)},
+        {"medium_temperature_source", report.medium_file_temperature ? "file_overridden" : "spec"},
+        {"medium_file_temperature_k", value_or_null(report.medium_file_temperature)},
+        {"clump_file", file_or_null(report.clump_file)}};
 }
 
 namespace {
@@ -119,17 +139,28 @@ Particles medium_from_glass(const Scene& scene, const DragInitialConditions& dra
     return medium;
 }
 
-// The file's medium as it is: positions, velocities, masses, energies and any smoothing
-// lengths.
+// The file's medium: its positions, velocities, masses and any smoothing lengths, at the
+// scene's temperature, as a file clump is, so that the particles have the temperature the
+// measurements (sound speed, Mach number) take. The file's own mass-weighted mean temperature
+// goes in the record.
 Particles medium_from_file(const Scene& scene, const DragInitialConditions& drag,
                            DragSceneReport& made) {
     Particles medium = read_phase(*drag.medium.file, scene, 0.0, "/initial_conditions/medium/file");
-    double mass = 0.0;
-    for (const double m : medium[Field::mass])
+    const double energy = units::internal_energy_from_temperature(
+        drag.medium.temperature, drag.mean_molecular_weight, scene.eos.gamma);
+    double mass = 0.0, mass_times_temperature = 0.0;
+    for (std::size_t i = 0; i < medium.size(); ++i) {
+        const double m = medium[Field::mass][i];
+        double& u = medium[Field::internal_energy][i];
         mass += m;
+        mass_times_temperature += m * units::temperature_from_internal_energy(
+                                          u, drag.mean_molecular_weight, scene.eos.gamma);
+        u = energy;
+    }
     made.medium_density = mass / scene.box.volume();
     made.medium_particle_mass = mass / static_cast<double>(medium.size());
     made.medium_file = drag.medium.file->string();
+    made.medium_file_temperature = mass_times_temperature / mass;
     return medium;
 }
 

@@ -4,6 +4,9 @@
 // particles that overlap the clump removed. Either part may come from an HDF5 file instead
 // (medium.file, clump.file; ic/phase_file.hpp).
 //
+// A file medium takes medium.temperature, as a file clump takes clump.temperature: the
+// measurements' sound speed and Mach number are the spec's, so the particles must be too.
+//
 // Overlap rule: a medium particle is removed when it lies closer to the clump's centre of
 // mass than the clump's outermost particle. The clump then sits in a cavity no larger than
 // itself; for the study's setup this removes about one particle.
@@ -14,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 
 namespace remora {
@@ -26,6 +30,9 @@ struct DragSceneReport {
     double medium_particle_mass = 0.0;
     double medium_density = 0.0;
     std::string medium_file, clump_file; // where a part came from a file
+    // A file medium's mass-weighted mean temperature in K before medium.temperature replaced
+    // it; none for the glass, made at medium.temperature.
+    std::optional<double> medium_file_temperature;
 };
 
 // Internal units, as the scene.

@@ -25,11 +25,14 @@ constexpr int glass_algorithm_version = 1;
 // to let particles move a few spacings.
 constexpr double velocity_damping = 0.9;
 
+// The glass is a preparation: relaxed under the smooth, kernel-weighted h rule whatever rule
+// the scene then runs, so that scenes under either rule start from the same glass.
 Scene relaxation_scene(double neighbours) {
     Scene scene;
     scene.name = "glass";
     scene.box = Box{{1.0, 1.0, 1.0}, true};
     scene.sph.neighbours = neighbours;
+    scene.sph.smoothing_length_rule = SmoothingLengthRule::weighted_count;
     scene.integrator.max_steps = 1;
     return scene;
 }

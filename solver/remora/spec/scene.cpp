@@ -12,8 +12,10 @@ NLOHMANN_JSON_SERIALIZE_ENUM(DensityForm, {{DensityForm::gather, "gather"},
                                            {DensityForm::symmetric, "symmetric"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(ForceForm,
                              {{ForceForm::symmetrised, "symmetrised"}, {ForceForm::split, "split"}})
-NLOHMANN_JSON_SERIALIZE_ENUM(SmoothingLengthRule, {{SmoothingLengthRule::count, "count"},
-                                                   {SmoothingLengthRule::mass, "mass"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(SmoothingLengthRule,
+                             {{SmoothingLengthRule::neighbour_count, "neighbour_count"},
+                              {SmoothingLengthRule::weighted_count, "weighted_count"},
+                              {SmoothingLengthRule::mass, "mass"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(Formulation, {{Formulation::density_energy, "density_energy"},
                                            {Formulation::pressure_energy, "pressure_energy"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(ConductionType, {{ConductionType::none, "none"},
@@ -28,6 +30,8 @@ NLOHMANN_JSON_SERIALIZE_ENUM(ClumpPreparation,
                              {{ClumpPreparation::isothermal, "isothermal"},
                               {ClumpPreparation::adiabatic, "adiabatic"},
                               {ClumpPreparation::temperature_floor, "temperature_floor"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(ClumpProfile, {{ClumpProfile::compact, "compact"},
+                                            {ClumpProfile::diffuse_core, "diffuse_core"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(UnitSystemName,
                              {{UnitSystemName::code, "code"}, {UnitSystemName::astro, "astro"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(GravityType, {{GravityType::none, "none"},
@@ -44,6 +48,10 @@ NLOHMANN_JSON_SERIALIZE_ENUM(Arrangement,
 
 std::string to_string(Symmetrisation symmetrisation) {
     return json(symmetrisation).get<std::string>();
+}
+
+std::string to_string(SmoothingLengthRule rule) {
+    return json(rule).get<std::string>();
 }
 
 namespace {
@@ -140,6 +148,7 @@ DragInitialConditions drag_from_json(const json& object) {
     read(clump, "relaxation_time", drag.clump.relaxation_time);
     read(clump, "preparation", drag.clump.preparation);
     read(clump, "cooling_below", drag.clump.cooling_below);
+    read(clump, "profile", drag.clump.profile);
     return drag;
 }
 
@@ -166,7 +175,8 @@ json drag_to_json(const DragInitialConditions& drag) {
                      {"seed", clump.seed},
                      {"relaxation_time", clump.relaxation_time},
                      {"preparation", clump.preparation},
-                     {"cooling_below", clump.cooling_below}}}};
+                     {"cooling_below", clump.cooling_below},
+                     {"profile", clump.profile}}}};
     write_path(object["medium"], "file", drag.medium.file);
     write_path(object["clump"], "file", clump.file);
     return object;
@@ -276,6 +286,7 @@ void from_json(const json& object, Scene& scene) {
     read(gravity, "law", scene.gravity.law);
     read(gravity, "repulsion_a", scene.gravity.repulsion_a);
     read(gravity, "repulsion_n", scene.gravity.repulsion_n);
+    read(gravity, "repulsion_scale", scene.gravity.repulsion_scale);
     read(gravity, "mesh", scene.gravity.mesh);
     read(object, "clump_mode", scene.clump_mode);
     read(object, "collisionless_clump", scene.collisionless_clump);
@@ -354,6 +365,7 @@ void to_json(json& object, const Scene& scene) {
                          {"law", scene.gravity.law},
                          {"repulsion_a", scene.gravity.repulsion_a},
                          {"repulsion_n", scene.gravity.repulsion_n},
+                         {"repulsion_scale", scene.gravity.repulsion_scale},
                          {"mesh", scene.gravity.mesh}};
     object["clump_mode"] = scene.clump_mode;
     object["collisionless_clump"] = scene.collisionless_clump;

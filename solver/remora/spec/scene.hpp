@@ -24,10 +24,11 @@ enum class DensityForm { gather, symmetric };
 // The pressure force's kernel: the study's symmetrised W̄_ij (sph.symmetrisation), or the split
 // form of GADGET-2 and SWIFT, P_i/rho_i^2 grad W(h_i) + P_j/rho_j^2 grad W(h_j).
 enum class ForceForm { symmetrised, split };
-// How h follows the particles: the kernel-weighted count (4 pi / 3) (2h)^3 sum_j W = N_SPH, or
-// its mass-weighted form (4 pi / 3) (2h)^3 rho = N_SPH m_i (GADGET-2's). They agree when the
-// masses are equal.
-enum class SmoothingLengthRule { count, mass };
+// How h follows the particles: the study's rule, exactly N_SPH other particles within 2h (h is
+// half the distance to the N_SPH-th nearest); the kernel-weighted count (4 pi / 3) (2h)^3
+// sum_j W = N_SPH, its smooth form; or that count's mass-weighted form (4 pi / 3) (2h)^3 rho =
+// N_SPH m_i (GADGET-2's), which agrees with it when the masses are equal.
+enum class SmoothingLengthRule { neighbour_count, weighted_count, mass };
 // What the pressure force is built on: the density and u (the study's), or the energy density
 // q_i = sum_j m_j u_j W(r_ij, h_i) of pressure-energy SPH (Saitoh & Makino 2013; Hopkins 2013).
 enum class Formulation { density_energy, pressure_energy };
@@ -54,7 +55,8 @@ struct DecouplingConfig {
 };
 
 struct SphConfig {
-    double neighbours = 58.0;  // N_SPH, the kernel-weighted neighbour count within 2h
+    // N_SPH: the neighbours within 2h, a whole number under the study's neighbour_count rule.
+    double neighbours = 58.0;
     double h_min = 0.0;        // floor on the smoothing length
     double h_tolerance = 1e-6; // relative tolerance on the neighbour count
     int h_max_iterations = 64;
@@ -68,7 +70,7 @@ struct SphConfig {
     // Springel & Hernquist (2002) grad-h factors f_i on each pressure term: split form and
     // gather density only.
     bool grad_h = false;
-    SmoothingLengthRule smoothing_length_rule = SmoothingLengthRule::count;
+    SmoothingLengthRule smoothing_length_rule = SmoothingLengthRule::neighbour_count;
     Formulation formulation = Formulation::density_energy;
     ConductionConfig conduction;
     DecouplingConfig decoupling;
@@ -175,6 +177,14 @@ struct MediumConfig {
 // step, a stand-in for the radiative cooling of the study's code).
 enum class ClumpPreparation { isothermal, adiabatic, temperature_floor };
 
+// The clump's radial profile: compact, as the relaxation leaves it (the study's); or
+// diffuse_core, that relaxed clump with its particles moved along their directions from the
+// centre of mass so that the enclosed mass grows as that of a uniform sphere out to the same
+// outermost radius (a spread core, no larger than the compact clump). Under the spline law such
+// a core falls back in, so the run holds it with the Eq. 14 law (gravity.law repulsive), whose
+// length gravity.repulsion_scale sets near the sphere's equilibrium.
+enum class ClumpProfile { compact, diffuse_core };
+
 struct ClumpConfig {
     std::optional<std::filesystem::path> file; // instead of making one; see the schema
     long particles = 100;
@@ -187,6 +197,7 @@ struct ClumpConfig {
     double relaxation_time = 3.0; // Gyr in isolation under self-gravity, with damping
     ClumpPreparation preparation = ClumpPreparation::isothermal;
     double cooling_below = 1e5; // K, temperature_floor only
+    ClumpProfile profile = ClumpProfile::compact;
 };
 
 struct DragInitialConditions {
@@ -212,6 +223,9 @@ struct GravityConfig {
     SofteningLaw law = SofteningLaw::spline;
     double repulsion_a = 0.2; // Eq. 14 of the brief
     double repulsion_n = 2.0;
+    // Eq. 14's length in units of softening, x = r / (repulsion_scale softening): 1 is the
+    // study's law; a diffuse_core clump needs the smaller length that balances its sphere.
+    double repulsion_scale = 1.0;
     int mesh = 64; // periodic: particle-mesh cells per side
 };
 
@@ -269,5 +283,6 @@ void from_json(const nlohmann::json& json, Scene& scene);
 void to_json(nlohmann::json& json, const Scene& scene);
 
 std::string to_string(Symmetrisation symmetrisation);
+std::string to_string(SmoothingLengthRule rule);
 
 } // namespace remora

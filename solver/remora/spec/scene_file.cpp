@@ -2,6 +2,9 @@
 
 #include "remora/spec/schema.hpp"
 
+#include <cmath>
+#include <string>
+
 namespace remora {
 
 namespace {
@@ -35,7 +38,17 @@ void check_scheme(const Scene& scene, const std::string& source) {
             reject(source, "/sph/grad_h", "grad-h terms need density_form gather");
         if (sph.formulation != Formulation::density_energy)
             reject(source, "/sph/grad_h", "grad-h terms need formulation density_energy");
+        // f_i differentiates the h rule; the neighbour count's h jumps as neighbours cross 2h.
+        if (sph.smoothing_length_rule == SmoothingLengthRule::neighbour_count)
+            reject(source, "/sph/grad_h",
+                   "grad-h terms need a differentiable /sph/smoothing_length_rule "
+                   "(weighted_count or mass), not neighbour_count");
     }
+    if (sph.smoothing_length_rule == SmoothingLengthRule::neighbour_count &&
+        sph.neighbours != std::floor(sph.neighbours))
+        reject(source, "/sph/neighbours",
+               "smoothing_length_rule neighbour_count counts whole neighbours: N_SPH = " +
+                   std::to_string(sph.neighbours) + " is not a whole number");
     if (sph.decoupling.type != DecouplingType::none) {
         if (!std::holds_alternative<DragInitialConditions>(scene.initial_conditions))
             reject(source, "/sph/decoupling",
@@ -54,7 +67,41 @@ void check_scheme(const Scene& scene, const std::string& source) {
                "the minimum alpha must not exceed viscosity.alpha, its maximum");
 }
 
+// A diffuse_core clump is a clump remora relaxes, spread and then held by the Eq. 14 law among
+// the clump's particles (ic/clump.hpp).
+void check_clump_profile(const Scene& scene, const std::string& source) {
+    const auto* drag = std::get_if<DragInitialConditions>(&scene.initial_conditions);
+    if (!drag || drag->clump.profile != ClumpProfile::diffuse_core) return;
+    const std::string why = "clump.profile diffuse_core ";
+    if (drag->clump.file)
+        reject(source, "/initial_conditions/clump/profile",
+               why + "spreads the core of the clump remora relaxes; a clump from clump.file is "
+                     "taken as it is (export a diffuse_core scene to have its clump as a file)");
+    if (drag->clump.particles < 2)
+        reject(source, "/initial_conditions/clump/particles",
+               why + "needs at least two particles to spread");
+    if (scene.gravity.type != GravityType::clump)
+        reject(source, "/gravity/type",
+               why + "needs gravity type clump: the Eq. 14 law that holds the spread core acts "
+                     "among the clump's particles, and periodic gravity has the spline law only");
+    if (scene.gravity.law != SofteningLaw::repulsive)
+        reject(source, "/gravity/law",
+               why + "needs law repulsive (Eq. 14): the spline law pulls the spread core back "
+                     "in (below the compact clump's half-mass radius within 1 Gyr)");
+}
+
 } // namespace
+
+void require_valid_scene(const nlohmann::json& document, const std::string& source) {
+    // Renamed values, refused with their new names rather than a bare enum violation.
+    const auto rule = nlohmann::json::json_pointer("/sph/smoothing_length_rule");
+    if (document.is_object() && document.contains(rule) && document.at(rule) == "count")
+        reject(source, rule.to_string(),
+               "the rule \"count\" is now called \"weighted_count\" (the kernel-weighted "
+               "count); the study's rule, exactly N_SPH neighbours within 2h, is "
+               "\"neighbour_count\"");
+    require_valid(document, "scene", source);
+}
 
 void check_scene(const Scene& scene, const std::string& source) {
     if (scene.integrator.t_end)
@@ -75,6 +122,7 @@ void check_scene(const Scene& scene, const std::string& source) {
                    "individual time steps need gravity type none or clump, not periodic");
     }
     check_scheme(scene, source);
+    check_clump_profile(scene, source);
     if (const auto* regions = std::get_if<RegionsInitialConditions>(&scene.initial_conditions))
         for (std::size_t i = 0; i < regions->regions.size(); ++i)
             check_region_inside_box(regions->regions[i], scene.box, source,
@@ -83,7 +131,7 @@ void check_scene(const Scene& scene, const std::string& source) {
 
 Scene load_scene(const std::filesystem::path& file) {
     const nlohmann::json document = read_json_file(file, "scene");
-    require_valid(document, "scene", file.string());
+    require_valid_scene(document, file.string());
     Scene scene = document.get<Scene>();
     scene.source = file.string();
     // Files the scene names are relative to the scene file's directory.

@@ -9,6 +9,10 @@ namespace remora {
 
 Scene load_scene(const std::filesystem::path& file);
 
+// The schema check of a scene document, with renamed values refused by their new names.
+// Throws SpecError.
+void require_valid_scene(const nlohmann::json& document, const std::string& source);
+
 // The checks beyond the schema (ranges that depend on other fields). Throws SpecError.
 void check_scene(const Scene& scene, const std::string& source);
 
