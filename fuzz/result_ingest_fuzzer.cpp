@@ -1,14 +1,14 @@
 // libFuzzer target: a finished run's directory through the manager's ingest (Store::ingest:
 // run_record's checks, then one transaction) into a fresh SQLite database holding one running
 // job. The input is the run directory's files, split at lines "%%": result.json, then clump.csv,
-// then result.sha256. Without a result.sha256 part the harness stamps result.json as the manager
-// does, so that the checks behind the checksum are reached; any solver version is accepted.
+// then result.sha256. Without a result.sha256 part the harness writes the manifest as the solver
+// does, so that the checks behind it are reached; any solver version is accepted.
 // Allowed outcomes: accepted, with the database holding exactly what the files say (each result
 // column its value in result.json and of its column's type, one series row per clump.csv row),
 // or rejected with the store's error and nothing of the run in the database. PRAGMA
 // integrity_check must say "ok" after every input. Anything else aborts, so libFuzzer reports it.
 #include "fuzz_scratch.hpp"
-#include "remora_campaign/job_directory.hpp"
+#include "remora/io/output_directory.hpp"
 #include "remora_campaign/run_record.hpp"
 #include "remora_campaign/store.hpp"
 
@@ -63,8 +63,10 @@ Store fresh_store(const fs::path& database) {
 // SQLite's declared type of each results column: INTEGER, REAL or TEXT.
 std::map<std::string, std::string> declared_types(Store& store) {
     std::map<std::string, std::string> types;
-    for (const auto& column : store.query("PRAGMA table_info(results)"))
-        types[column.at("name").get<std::string>()] = column.at("type").get<std::string>();
+    const remora::campaign::QueryResult columns = store.query("PRAGMA table_info(results)");
+    for (std::size_t row = 0; row < columns.rows.size(); ++row)
+        types[columns.at(row, "name").get<std::string>()] =
+            columns.at(row, "type").get<std::string>();
     return types;
 }
 
@@ -98,14 +100,15 @@ void require_stored_as_given(const nlohmann::json& stored, const std::string& ty
 
 void require_accepted_exactly(Store& store, const nlohmann::json& result,
                               const std::vector<std::string_view>& parts) {
-    const nlohmann::json rows = store.query("SELECT * FROM results");
-    if (rows.size() != 1) finding("accepted, with " + std::to_string(rows.size()) + " results");
+    const remora::campaign::QueryResult rows = store.query("SELECT * FROM results");
+    if (rows.rows.size() != 1)
+        finding("accepted, with " + std::to_string(rows.rows.size()) + " results");
     const std::map<std::string, std::string> types = declared_types(store);
     for (const remora::campaign::ResultColumn& column : remora::campaign::result_columns()) {
         const nlohmann::json::json_pointer pointer{std::string(column.pointer)};
         const nlohmann::json given = result.contains(pointer) ? result.at(pointer) : nullptr;
         const std::string name(column.name);
-        require_stored_as_given(rows[0].at(name), types.at(name), given, name);
+        require_stored_as_given(rows.at(0, name), types.at(name), given, name);
     }
     const std::size_t samples =
         parts.size() > 1
@@ -146,7 +149,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (parts.size() > 2)
         write_file(run / "result.sha256", parts[2]);
     else
-        remora::campaign::stamp_result(run);
+        write_file(run / remora::manifest_file_name, remora::directory_manifest(run));
 
     Store store = fresh_store(directory / "fuzz.sqlite");
     std::optional<std::string> rejection;

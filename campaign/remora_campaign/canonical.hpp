@@ -1,6 +1,8 @@
 #pragma once
 // A job's identity: the resolved scene written in one canonical text, then hashed. Two scenes
 // that mean the same thing must give the same job id however their JSON was formatted.
+#include "remora/io/sha256.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <string>
@@ -8,8 +10,8 @@
 
 namespace remora::campaign {
 
-// SHA-256 (FIPS 180-4) of the bytes of data, as 64 lowercase hex digits.
-std::string sha256_hex(std::string_view data);
+// SHA-256 of the bytes of data, as 64 lowercase hex digits (remora/io/sha256.hpp).
+using remora::sha256_hex;
 
 // The canonical text of a JSON value:
 // - object keys sorted bytewise at every level, no whitespace anywhere;

@@ -1,9 +1,10 @@
 #include "remora_campaign/job_directory.hpp"
 
-#include "remora_campaign/canonical.hpp"
+#include "remora/io/output_directory.hpp"
 
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace remora::campaign {
 
@@ -37,15 +38,24 @@ fs::path write_scene_file(const fs::path& work_directory, const std::string& id,
     return scene_file;
 }
 
-void stamp_result(const fs::path& run_directory) {
-    write_file_whole(run_directory / "result.sha256",
-                     sha256_hex(read_file(run_directory / "result.json")) + '\n');
+bool run_is_complete(const fs::path& run_directory) {
+    return fs::exists(run_directory / manifest_file_name);
 }
 
-bool stamp_if_complete(const fs::path& run_directory) {
-    if (!fs::exists(run_directory / "result.json")) return false;
-    if (!fs::exists(run_directory / "result.sha256")) stamp_result(run_directory);
-    return true;
+void remove_leftovers(const fs::path& work_directory, const std::string& id) {
+    const fs::path job_directory = work_directory / id;
+    if (!fs::exists(job_directory)) return;
+    std::vector<fs::path> leftovers;
+    std::error_code error;
+    for (fs::directory_iterator entry(job_directory, error), end; !error && entry != end;
+         entry.increment(error))
+        if (entry->path().filename().string().find(".partial") != std::string::npos)
+            leftovers.push_back(entry->path());
+    for (const fs::path& leftover : leftovers)
+        if (!error) fs::remove_all(leftover, error);
+    if (error)
+        throw StorageError("cannot clear what an interrupted run left in " +
+                           job_directory.string() + ": " + error.message());
 }
 
 std::string log_tail(const fs::path& log, std::size_t lines) {

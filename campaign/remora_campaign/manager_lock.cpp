@@ -1,48 +1,13 @@
+#include "remora_campaign/process_identity.hpp"
 #include "remora_campaign/store.hpp"
 
-#include <cerrno>
-#include <climits>
-#include <csignal>
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <unistd.h>
 
 namespace remora::campaign {
 
 namespace {
-
-std::string host_name() {
-    char name[HOST_NAME_MAX + 1] = {};
-    if (gethostname(name, sizeof name - 1) != 0) return "unknown";
-    return name;
-}
-
-// When the process started, in clock ticks since boot (field 22 of /proc/PID/stat), so that a
-// pid reused by an unrelated process after the manager died is not mistaken for it. Absent
-// where /proc is not mounted.
-std::optional<long long> start_ticks(long long pid) {
-    std::ifstream stream("/proc/" + std::to_string(pid) + "/stat");
-    const std::string stat{std::istreambuf_iterator<char>(stream), {}};
-    // The command name, field 2, is in parentheses and may itself contain spaces.
-    const auto name_end = stat.rfind(')');
-    if (name_end == std::string::npos) return std::nullopt;
-    std::istringstream fields(stat.substr(name_end + 1));
-    std::string field;
-    for (int number = 3; number < 22; ++number)
-        fields >> field;
-    long long ticks = 0;
-    if (!(fields >> ticks)) return std::nullopt;
-    return ticks;
-}
-
-// EPERM means the process exists but belongs to someone else: still alive.
-bool process_alive(long long pid, std::optional<long long> recorded_start) {
-    if (kill(static_cast<pid_t>(pid), 0) != 0 && errno != EPERM) return false;
-    const auto start = start_ticks(pid);
-    return !recorded_start || !start || *start == *recorded_start;
-}
 
 struct Holder {
     long long pid;
@@ -89,7 +54,7 @@ ManagerLock::ManagerLock(Store& store, const std::string& campaign)
         .prepare(
             "INSERT OR REPLACE INTO manager_lock (id, pid, pid_start_ticks, host, campaign, since) "
             "VALUES (1, ?1, ?2, ?3, ?4, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))")
-        .bind_all(pid_, start_ticks(pid_), host_, campaign)
+        .bind_all(pid_, process_start_ticks(pid_), host_, campaign)
         .run();
     transaction.commit();
 }

@@ -7,8 +7,6 @@
 
 namespace remora::campaign {
 
-namespace {
-
 std::string duration_text(double seconds) {
     char text[32];
     const long whole = static_cast<long>(seconds + 0.5);
@@ -20,8 +18,6 @@ std::string duration_text(double seconds) {
         std::snprintf(text, sizeof text, "%lds", whole);
     return text;
 }
-
-} // namespace
 
 CampaignProgress::CampaignProgress(std::string name, std::size_t total, std::size_t cached,
                                    std::size_t stale, int parallel, bool enabled, Clock clock)
@@ -49,9 +45,14 @@ void CampaignProgress::finished(bool ok, double wall_time_s) {
     show();
 }
 
+void CampaignProgress::failed_before(std::size_t count) {
+    failed_before_ += count;
+    show();
+}
+
 std::string CampaignProgress::line() const {
     const std::size_t finished = done_ + failed_;
-    const std::size_t remaining = total_ - cached_ - finished;
+    const std::size_t remaining = total_ - cached_ - failed_before_ - finished;
     std::string eta = "ETA unknown";
     if (finished > 0) {
         const double per_job = job_seconds_ / static_cast<double>(finished);
@@ -59,7 +60,8 @@ std::string CampaignProgress::line() const {
     }
     char text[256];
     std::snprintf(text, sizeof text, "%s: %zu/%zu done, %zu running, %zu cached, %zu failed, %s",
-                  name_.c_str(), done_ + cached_, total_, running_, cached_, failed_, eta.c_str());
+                  name_.c_str(), done_ + cached_, total_, running_, cached_,
+                  failed_ + failed_before_, eta.c_str());
     return text;
 }
 
@@ -67,8 +69,12 @@ std::string CampaignProgress::summary() const {
     const double elapsed = std::max(std::chrono::duration<double>(clock_() - start_).count(), 0.0);
     char text[256];
     std::snprintf(text, sizeof text, "%s: %zu jobs, %zu run now, %zu cached, %zu failed, in %s",
-                  name_.c_str(), total_, done_, cached_, failed_, duration_text(elapsed).c_str());
+                  name_.c_str(), total_, done_, cached_, failed_ + failed_before_,
+                  duration_text(elapsed).c_str());
     std::string result = text;
+    if (failed_before_ > 0)
+        result += "; " + std::to_string(failed_before_) +
+                  " failed in an earlier run, not run again: --retry-failed reruns them";
     if (stale_ > 0)
         result +=
             "; " + std::to_string(stale_) +

@@ -8,6 +8,9 @@
 
 namespace remora::campaign {
 
+// "42s", "3m05s", "2h07m".
+std::string duration_text(double seconds);
+
 class CampaignProgress {
 public:
     using Clock = std::function<std::chrono::steady_clock::time_point()>;
@@ -22,6 +25,9 @@ public:
     void note(const std::string& text);
     // A wall time that is negative or not finite (a clock that jumped) counts as zero.
     void finished(bool ok, double wall_time_s);
+    // Points that failed in an earlier run and are not run again (no --retry-failed): failed,
+    // not cached.
+    void failed_before(std::size_t count);
     std::string line() const;
     std::string summary() const;
 
@@ -30,7 +36,7 @@ private:
 
     std::string name_;
     std::size_t total_, cached_, stale_;
-    std::size_t done_ = 0, running_ = 0, failed_ = 0;
+    std::size_t done_ = 0, running_ = 0, failed_ = 0, failed_before_ = 0;
     double job_seconds_ = 0.0; // summed over finished jobs
     int parallel_;
     bool enabled_;

@@ -4,20 +4,22 @@
 
 #include "remora/spec/schema.hpp"
 #include "remora_campaign/campaign_spec.hpp"
+#include "remora_campaign/plan.hpp"
+#include "remora_campaign/process_identity.hpp"
 #include "remora_campaign/progress.hpp"
 #include "remora_campaign/runner.hpp"
 #include "remora_campaign/slurm_backend.hpp"
 #include "remora_campaign/store.hpp"
 #include "remora_campaign/subprocess.hpp"
+#include "remora_campaign/work_directory_lock.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cstdio>
 #include <ctime>
 #include <functional>
+#include <iostream>
 #include <map>
 #include <set>
-#include <unistd.h>
 
 namespace remora::campaign {
 
@@ -48,27 +50,6 @@ std::string solver_version(const fs::path& solver) {
     return version;
 }
 
-std::string host_name() {
-    std::array<char, 256> name{};
-    gethostname(name.data(), name.size() - 1);
-    return name.data();
-}
-
-// Which jobs to run now: pending and unfinished ones always, failed ones with
-// --retry-failed, stale results with --rerun-stale.
-bool needs_run(const JobRow& row, const RunOptions& options) {
-    switch (row.status) {
-    case JobStatus::pending:
-    case JobStatus::running:
-        return true;
-    case JobStatus::failed:
-    case JobStatus::timed_out:
-        return options.retry_failed;
-    case JobStatus::done:
-        return row.stale && options.rerun_stale;
-    }
-    return true;
-}
 // The points --only keeps: for each AXIS=VALUES, those whose AXIS takes one of VALUES. An axis
 // the campaign lacks, or a value the axis lacks, is an error: it would silently drop the run.
 std::vector<Job> restrict_jobs(const CampaignSpec& spec, std::vector<Job> jobs,
@@ -101,17 +82,15 @@ std::vector<Job> restrict_jobs(const CampaignSpec& spec, std::vector<Job> jobs,
 }
 
 // What a run has to do: the jobs to start, the jobs already in Slurm's hands, and how many
-// of this run's points are cached.
+// of this run's points are cached, failed before (and not retried) or damaged (and rerun).
 struct Work {
     std::vector<JobToRun> to_run;
     std::vector<SlurmTask> in_slurm;
-    std::size_t cached = 0, stale = 0;
+    std::size_t cached = 0, stale = 0, failed_before = 0, damaged = 0;
 };
 
-// Handed to Slurm and not seen finished yet: watched again, never run a second time.
-bool in_slurm(const JobRow& row) {
-    return row.slurm_job_id &&
-           (row.status == JobStatus::pending || row.status == JobStatus::running);
+bool failed(const JobRow& row) {
+    return row.status == JobStatus::failed || row.status == JobStatus::timed_out;
 }
 
 // Only this run's points count: the campaign may hold others, from an --only run or from
@@ -126,16 +105,18 @@ Work work_to_do(Store& store, const CampaignSpec& spec, const std::vector<Job>& 
     for (const JobRow& row : store.jobs(spec.name, version)) {
         if (!by_id.count(row.id)) continue;
         if (!needs_run(row, options)) {
-            ++work.cached;
+            (failed(row) ? work.failed_before : work.cached) += 1;
             work.stale += row.stale;
         } else if (in_slurm(row)) {
             work.in_slurm.push_back({row.id, *row.slurm_job_id, row.status == JobStatus::running});
         } else {
-            // A stale result's run directory, or a failed job's (a run that ended, or one whose
-            // result the ingest refused), would be taken for a finished run: rerun afresh. An
-            // unfinished job's run directory is kept: a finished run there is ingested.
+            // A stale or damaged result's run directory, or a failed job's (a run that ended, or
+            // one whose result the ingest refused), would be taken for a finished run: rerun
+            // afresh. An unfinished job's run directory is kept: a finished run there is
+            // ingested.
             if (row.status != JobStatus::pending && row.status != JobStatus::running)
                 fs::remove_all(run_directory_of(work_directory, row.id));
+            work.damaged += row.damaged;
             work.to_run.push_back({row.id, by_id.at(row.id)->scene});
         }
     }
@@ -257,16 +238,8 @@ void run_on_cluster(Store& store, const Work& work, const SlurmOptions& cluster,
     run_on_slurm(work.to_run, work.in_slurm, cluster, events);
 }
 
-} // namespace
-
-int run_campaign(const CommonOptions& common, const RunOptions& options) {
-    check_backend_flags(options);
-    const CampaignSpec spec = load_campaign(find_campaign_file(options.spec));
-    const std::vector<Job> jobs = restrict_jobs(spec, expand_jobs(spec), options.only);
-    const fs::path solver = fs::absolute(solver_of(common));
-    const std::string version = solver_version(solver);
-    Store store = Store::open(common.database);
-    const ManagerLock lock(store, spec.name);
+// The campaign, its points and their links in the database: new points are pending.
+void add_points(Store& store, const CampaignSpec& spec, const std::vector<Job>& jobs) {
     store.add_campaign(spec.name, spec.document.dump());
     std::vector<JobRow> rows;
     for (const Job& job : jobs) {
@@ -277,23 +250,89 @@ int run_campaign(const CommonOptions& common, const RunOptions& options) {
         rows.push_back(row);
     }
     store.add_jobs(spec.name, rows);
+}
+
+// Read-only: a plan changes nothing, not even by creating the database.
+int show_plan(const CommonOptions& common, const RunOptions& options, const CampaignSpec& spec,
+              const std::vector<Job>& jobs, const std::string& version, int parallel) {
+    std::vector<JobRow> known;
+    std::vector<RecordedRun> runs;
+    if (fs::exists(common.database)) {
+        Store store = Store::open_read_only(common.database);
+        std::vector<std::string> ids;
+        for (const Job& job : jobs)
+            ids.push_back(job.id);
+        known = store.known_jobs(ids, version);
+        runs = recorded_runs(store);
+    }
+    print_plan(std::cout, {spec, jobs, known, runs, options, version, common.database, parallel});
+    return 0;
+}
+
+// The first line of an error, shortened: the summary names each failure, the database keeps
+// the whole text.
+std::string first_line(const std::optional<std::string>& text) {
+    std::string line = text ? text->substr(0, text->find('\n')) : "no error recorded";
+    return line.size() > 160 ? line.substr(0, 157) + "..." : line;
+}
+
+// Every point of this run that is failed or timed out now, from this run or an earlier one,
+// named on stderr (also with --quiet: they are why the exit code is 1). True when there are
+// any.
+bool report_failures(Store& store, const CampaignSpec& spec, const std::vector<Job>& jobs,
+                     const std::string& version, const RunOptions& options) {
+    std::set<std::string> points;
+    for (const Job& job : jobs)
+        points.insert(job.id);
+    std::vector<JobRow> failures;
+    for (const JobRow& row : store.jobs(spec.name, version))
+        if (points.contains(row.id) && failed(row)) failures.push_back(row);
+    if (failures.empty()) return false;
+    std::fprintf(stderr,
+                 "%s: %zu %s failed or timed out (`campaign run %s --retry-failed` runs them "
+                 "again; `campaign query` shows jobs.error_text in full):\n",
+                 spec.name.c_str(), failures.size(), failures.size() == 1 ? "job" : "jobs",
+                 options.spec.c_str());
+    for (const JobRow& row : failures)
+        std::fprintf(stderr, "  %s %s %s: %s\n", std::string(to_string(row.status)).c_str(),
+                     row.id.c_str(), row.coordinates_json.c_str(),
+                     first_line(row.error_text).c_str());
+    return true;
+}
+
+} // namespace
+
+int run_campaign(const CommonOptions& common, const RunOptions& options) {
+    check_backend_flags(options);
+    const CampaignSpec spec = load_campaign(find_campaign_file(options.spec));
+    const std::vector<Job> jobs = restrict_jobs(spec, expand_jobs(spec), options.only);
+    const fs::path solver = fs::absolute(solver_of(common));
+    const std::string version = solver_version(solver);
+    const int local_jobs = options.jobs > 0 ? options.jobs : spec.jobs;
+    if (options.dry_run) // a cluster may run every task at once
+        return show_plan(common, options, spec, jobs, version,
+                         options.backend == "slurm" ? static_cast<int>(jobs.size()) : local_jobs);
+    Store store = Store::open(common.database);
+    const ManagerLock lock(store, spec.name);
+    const fs::path work_directory = work_directory_of(common.database);
+    const WorkDirectoryLock work_lock(work_directory, common.database);
+    add_points(store, spec, jobs);
     store.requeue_running();
 
-    const fs::path work_directory = fs::absolute(common.database).parent_path() / "runs";
     const Work work = work_to_do(store, spec, jobs, version, options, work_directory);
     const bool slurm = options.backend == "slurm";
     if (!slurm) refuse_jobs_in_slurm(work, spec, options);
-    const int local_jobs = options.jobs > 0 ? options.jobs : spec.jobs;
     // For the ETA: a cluster may run every task at once.
     const int parallel =
         slurm ? static_cast<int>(work.to_run.size() + work.in_slurm.size()) : local_jobs;
     CampaignProgress progress(spec.name, jobs.size(), work.cached, work.stale, parallel,
                               !options.quiet);
-    std::size_t failures = 0;
+    progress.failed_before(work.failed_before);
+    if (work.damaged > 0)
+        progress.note("rerunning " + std::to_string(work.damaged) +
+                      " jobs whose files `campaign verify` found damaged");
     const auto finished = [&](const JobOutcome& outcome) {
-        const bool ok = record_outcome(store, version, outcome);
-        failures += !ok;
-        progress.finished(ok, outcome.wall_time_s);
+        progress.finished(record_outcome(store, version, outcome), outcome.wall_time_s);
     };
     if (slurm) {
         const SlurmOptions cluster = slurm_options(common, options, spec, solver, work_directory);
@@ -308,7 +347,7 @@ int run_campaign(const CommonOptions& common, const RunOptions& options) {
         run_locally(store, work, runner, progress, finished);
     }
     if (!options.quiet) std::fprintf(stderr, "\n%s\n", progress.summary().c_str());
-    return failures == 0 ? 0 : 1;
+    return report_failures(store, spec, jobs, version, options) ? 1 : 0;
 }
 
 } // namespace remora::campaign

@@ -1,5 +1,6 @@
 #include "remora_campaign/run_record.hpp"
 
+#include "remora/io/output_directory.hpp"
 #include "remora/spec/schema.hpp"
 #include "remora_campaign/canonical.hpp"
 
@@ -35,6 +36,40 @@ void require_checksum(const std::string& result_text, const fs::path& result_fil
         throw std::runtime_error(result_file.string() + " does not match its checksum in " +
                                  checksum_file.string() + " (recorded " + recorded + ", computed " +
                                  computed + "): it changed after the run");
+}
+
+// PATH -> DIGEST.
+std::map<std::string, std::string> manifest_entries(const std::string& manifest) {
+    std::map<std::string, std::string> entries;
+    std::istringstream lines(manifest);
+    for (std::string line; std::getline(lines, line);) {
+        const auto separator = line.find("  ");
+        if (separator == std::string::npos) continue;
+        entries[line.substr(separator + 2)] = line.substr(0, separator);
+    }
+    return entries;
+}
+
+std::string joined(const std::vector<std::string>& parts) {
+    std::string text;
+    for (const std::string& part : parts)
+        text += (text.empty() ? "" : ", ") + part;
+    return text;
+}
+
+// The solver's manifest, checked against the files as they are now. A file edited between the
+// solver's exit and the ingest (while no manager ran, say) no longer matches.
+std::string require_manifest_matches(const fs::path& run_directory) {
+    const fs::path manifest_file = run_directory / manifest_file_name;
+    const std::string recorded = read_text(manifest_file);
+    const std::vector<std::string> differences =
+        manifest_differences(recorded, directory_manifest(run_directory));
+    if (!differences.empty())
+        throw std::runtime_error("the files of " + run_directory.string() +
+                                 " do not match the manifest its solver wrote (" +
+                                 manifest_file.string() + "): " + joined(differences) +
+                                 "; they changed after the run");
+    return recorded;
 }
 
 nlohmann::json parse_result(const std::string& text, const fs::path& file) {
@@ -100,6 +135,22 @@ std::string strip_carriage_return(std::string line) {
 
 } // namespace
 
+std::vector<std::string> manifest_differences(const std::string& recorded,
+                                              const std::string& found) {
+    const auto expected = manifest_entries(recorded), actual = manifest_entries(found);
+    std::vector<std::string> differences;
+    for (const auto& [path, digest] : expected) {
+        const auto now = actual.find(path);
+        if (now == actual.end())
+            differences.push_back(path + " missing");
+        else if (now->second != digest)
+            differences.push_back(path + " changed");
+    }
+    for (const auto& [path, digest] : actual)
+        if (!expected.contains(path)) differences.push_back(path + " not in the manifest");
+    return differences;
+}
+
 std::vector<SeriesSample> parse_clump_csv(const std::string& text, const std::string& source) {
     std::istringstream stream(text);
     std::string line;
@@ -135,9 +186,12 @@ RunRecord read_run_record(const fs::path& run_directory,
     if (!fs::exists(result_file))
         throw std::runtime_error("no " + result_file.string() + ": the run did not finish");
     RunRecord record;
+    if (fs::exists(run_directory / manifest_file_name))
+        record.manifest = require_manifest_matches(run_directory);
     record.result_text = read_text(result_file);
     const fs::path checksum_file = run_directory / "result.sha256";
-    if (fs::exists(checksum_file)) require_checksum(record.result_text, result_file, checksum_file);
+    if (!record.manifest && fs::exists(checksum_file))
+        require_checksum(record.result_text, result_file, checksum_file);
     record.result = parse_result(record.result_text, result_file);
     require_completed(record.result, result_file);
     require_valid(record.result, "result", result_file.string());

@@ -1,8 +1,8 @@
 #pragma once
 // The local backend: each job is its own `solver` process, at most `jobs` at once, so that a
-// crash in one never takes down the others or the manager. A job writes into
-// WORK/<id>/run, which the solver creates whole or not at all; the manager then stamps
-// result.sha256 beside result.json and hands the directory over for ingest.
+// crash in one never takes down the others or the manager, and none outlives the manager. A
+// job writes into WORK/<id>/run, which the solver creates whole or not at all, its manifest of
+// checksums last; the manager hands the directory over for ingest, which checks the manifest.
 #include "remora_campaign/job_directory.hpp"
 
 #include <nlohmann/json.hpp>
@@ -38,8 +38,11 @@ struct RunnerOptions {
 };
 
 // Runs every job and calls on_started / on_finished from the calling thread, in the order
-// things happen. A job whose run directory is already complete (a manager killed after the
-// solver finished) is not run again: it is reported done at once. When the job directories
+// things happen. Each solver's pid is recorded in WORK/<id>/solver.pid; before a job runs, a
+// solver recorded there that still runs (left by an earlier manager) is stopped, and what an
+// interrupted run left (.partial files and directories) is removed. A job whose run directory
+// is already complete (a manager killed after the solver finished) is not run again: it is
+// reported done at once. When the job directories
 // cannot be written (StorageError, also for a solver that failed on a full or read-only file
 // system), no further job starts; the running ones are seen to the end, then the first such
 // error is thrown. A job whose outcome it prevented is never reported finished: to the caller

@@ -90,7 +90,7 @@ JobOutcome outcome_of(const SlurmTask& task, const std::optional<TaskRecord>& re
     outcome.id = task.job_id;
     outcome.run_directory = run_directory_of(options.work_directory, task.job_id);
     outcome.wall_time_s = record && record->run_time_s > 0.0 ? record->run_time_s : watched_s;
-    if (stamp_if_complete(outcome.run_directory)) {
+    if (run_is_complete(outcome.run_directory)) {
         outcome.status = "done";
         return outcome;
     }
@@ -160,10 +160,12 @@ void run_on_slurm(const std::vector<JobToRun>& jobs, std::vector<SlurmTask> atta
     std::vector<JobToRun> to_submit;
     for (const JobToRun& job : jobs) {
         const fs::path run = run_directory_of(options.work_directory, job.id);
-        if (stamp_if_complete(run)) // finished before the last manager could ingest it
+        if (run_is_complete(run)) { // finished before the last manager could ingest it
             events.finished({job.id, "done", "", 0.0, 0.0, run});
-        else
+        } else {
+            remove_leftovers(options.work_directory, job.id);
             to_submit.push_back(job);
+        }
     }
     if (!to_submit.empty()) {
         const std::vector<SlurmTask> submitted = submit_array(to_submit, options);

@@ -13,8 +13,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// 0, or the errno of the first step that failed; fsync, because a stamp that exists but was
-// never written out would later read as a result edited after the run.
+// 0, or the errno of the first step that failed; fsync, because a scene or a solver record that
+// exists but was never written out would later read as an empty or garbled file.
 int write_durably(const fs::path& file, std::string_view text) {
     const int descriptor = open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (descriptor < 0) return errno;

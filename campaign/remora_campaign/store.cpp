@@ -46,12 +46,16 @@ constexpr std::array<ResultColumn, 21> columns_from_result{{
     {"momentum_change", "/conservation/momentum_relative_change", ColumnKind::real},
 }};
 
+// Parameters 1 to 4, then one per column taken from result.json. A replaced result loses
+// the damage recorded for the one before.
+constexpr int first_result_column_parameter = 5;
+
 std::string insert_result_sql() {
-    std::string names = "job_id, solver_version, result_json";
-    std::string values = "?1, ?2, ?3";
+    std::string names = "job_id, solver_version, result_json, manifest";
+    std::string values = "?1, ?2, ?3, ?4";
     for (std::size_t index = 0; index < columns_from_result.size(); ++index) {
         names += ", " + std::string(columns_from_result[index].name);
-        values += ", ?" + std::to_string(index + 4);
+        values += ", ?" + std::to_string(index + first_result_column_parameter);
     }
     return "INSERT OR REPLACE INTO results (" + names + ") VALUES (" + values + ")";
 }
@@ -132,6 +136,23 @@ nlohmann::json column_value(const sqlite::Statement& statement, int column) {
     }
 }
 
+// The columns job_row_of reads, from jobs j and results r.
+std::string job_row_columns(std::string_view coordinates, bool records_damage) {
+    return "j.id, j.scene_json, " + std::string(coordinates) +
+           ", j.status, r.solver_version, j.slurm_job_id, " +
+           (records_damage ? "r.damage IS NOT NULL" : "0") + ", j.error_text";
+}
+
+JobRow job_row_of(const sqlite::Statement& statement, const std::string& current_solver_version) {
+    JobRow row{statement.column_text(0),          statement.column_text(1),
+               statement.column_text(2),          parse_job_status(statement.column_text(3)),
+               statement.column_optional_text(4), false,
+               statement.column_optional_text(5), statement.column_integer(6) != 0,
+               statement.column_optional_text(7)};
+    row.stale = row.result_solver_version && *row.result_solver_version != current_solver_version;
+    return row;
+}
+
 void require_job(sqlite::Database& database, const std::string& job_id) {
     auto statement = database.prepare("SELECT 1 FROM jobs WHERE id = ?1");
     if (!statement.bind_all(job_id).step())
@@ -142,9 +163,9 @@ void require_job(sqlite::Database& database, const std::string& job_id) {
 void write_result(sqlite::Database& database, const std::string& job_id, const RunRecord& record) {
     auto insert = database.prepare(insert_result_sql());
     insert.bind_all(job_id, record.result.at("solver_version").get<std::string>(),
-                    record.result_text);
+                    record.result_text, record.manifest);
     for (std::size_t index = 0; index < columns_from_result.size(); ++index)
-        bind_column(insert, static_cast<int>(index + 4),
+        bind_column(insert, static_cast<int>(index + first_result_column_parameter),
                     value_at(record.result, columns_from_result[index].pointer),
                     columns_from_result[index]);
     insert.run();
@@ -244,20 +265,26 @@ std::vector<JobRow> Store::jobs(const std::string& campaign,
                                 const std::string& current_solver_version) {
     // Link order is the order the grid was expanded in.
     auto statement = database_.prepare(
-        "SELECT j.id, j.scene_json, l.coordinates_json, j.status, r.solver_version, "
-        "j.slurm_job_id "
-        "FROM campaign_jobs l JOIN jobs j ON j.id = l.job_id "
+        "SELECT " + job_row_columns("l.coordinates_json", records_file_checks()) +
+        " FROM campaign_jobs l JOIN jobs j ON j.id = l.job_id "
         "LEFT JOIN results r ON r.job_id = j.id WHERE l.campaign = ?1 ORDER BY l.rowid");
     statement.bind_all(campaign);
     std::vector<JobRow> rows;
-    while (statement.step()) {
-        JobRow row{statement.column_text(0),          statement.column_text(1),
-                   statement.column_text(2),          parse_job_status(statement.column_text(3)),
-                   statement.column_optional_text(4), false,
-                   statement.column_optional_text(5)};
-        row.stale =
-            row.result_solver_version && *row.result_solver_version != current_solver_version;
-        rows.push_back(std::move(row));
+    while (statement.step())
+        rows.push_back(job_row_of(statement, current_solver_version));
+    return rows;
+}
+
+std::vector<JobRow> Store::known_jobs(const std::vector<std::string>& ids,
+                                      const std::string& current_solver_version) {
+    auto statement =
+        database_.prepare("SELECT " + job_row_columns("''", records_file_checks()) +
+                          " FROM jobs j LEFT JOIN results r ON r.job_id = j.id WHERE j.id = ?1");
+    std::vector<JobRow> rows;
+    for (const std::string& id : ids) {
+        if (statement.bind_all(id).step())
+            rows.push_back(job_row_of(statement, current_solver_version));
+        statement.reset();
     }
     return rows;
 }
@@ -345,16 +372,59 @@ std::string Store::integrity_check() {
     return report;
 }
 
-nlohmann::json Store::query(const std::string& sql) {
+std::vector<IngestedRun> Store::ingested_runs(const std::string& campaign) {
+    const std::string manifest = records_file_checks() ? "r.manifest" : "NULL";
+    auto statement = database_.prepare(
+        "SELECT r.job_id, r.result_json, " + manifest +
+        " FROM results r WHERE ?1 = '' OR r.job_id IN "
+        "(SELECT job_id FROM campaign_jobs WHERE campaign = ?1) ORDER BY r.job_id");
+    statement.bind_all(campaign);
+    std::vector<IngestedRun> runs;
+    while (statement.step())
+        runs.push_back({statement.column_text(0), statement.column_text(1),
+                        statement.column_optional_text(2)});
+    return runs;
+}
+
+void Store::record_damage(const std::string& job_id, const std::optional<std::string>& damage) {
+    database_.prepare("UPDATE results SET damage = ?2 WHERE job_id = ?1")
+        .bind_all(job_id, damage)
+        .run();
+}
+
+long long Store::damaged_results() {
+    if (!records_file_checks()) return 0;
+    auto statement = database_.prepare("SELECT count(*) FROM results WHERE damage IS NOT NULL");
+    statement.step();
+    return statement.column_integer(0);
+}
+
+const nlohmann::json& QueryResult::at(std::size_t row, std::string_view name) const {
+    const auto column = std::find(columns.begin(), columns.end(), name);
+    if (column == columns.end())
+        throw std::out_of_range("no column '" + std::string(name) + "' in the query's result");
+    return rows.at(row).at(static_cast<std::size_t>(column - columns.begin()));
+}
+
+nlohmann::json QueryResult::object(std::size_t row) const {
+    nlohmann::json object = nlohmann::json::object();
+    for (std::size_t column = 0; column < columns.size(); ++column)
+        if (!object.contains(columns[column])) object[columns[column]] = rows.at(row)[column];
+    return object;
+}
+
+QueryResult Store::query(const std::string& sql) {
     auto statement = database_.prepare(sql);
-    nlohmann::json rows = nlohmann::json::array();
+    QueryResult result;
+    for (int column = 0; column < statement.column_count(); ++column)
+        result.columns.push_back(statement.column_name(column));
     while (statement.step()) {
-        nlohmann::json row = nlohmann::json::object();
+        std::vector<nlohmann::json> row;
         for (int column = 0; column < statement.column_count(); ++column)
-            row[statement.column_name(column)] = column_value(statement, column);
-        rows.push_back(std::move(row));
+            row.push_back(column_value(statement, column));
+        result.rows.push_back(std::move(row));
     }
-    return rows;
+    return result;
 }
 
 void Store::set_ingest_fault_for_testing(std::function<void(std::string_view)> fault) {

@@ -46,6 +46,27 @@ struct JobRow {
     std::optional<std::string> result_solver_version; // of the stored result, if any
     bool stale = false; // a stored result from a solver other than the current one
     std::optional<std::string> slurm_job_id; // <array>_<index> of its last Slurm task
+    bool damaged = false;                    // `campaign verify` found its files damaged
+    std::optional<std::string> error_text;   // why it failed
+};
+
+// The rows of one SQL statement: its columns in the statement's order, names shared by two
+// columns kept (SELECT a.id, b.id gives two columns "id").
+struct QueryResult {
+    std::vector<std::string> columns;
+    std::vector<std::vector<nlohmann::json>> rows;
+
+    // The value in row `row` of the first column called `name`; throws std::out_of_range.
+    const nlohmann::json& at(std::size_t row, std::string_view name) const;
+    // Row `row` as an object from column name to value (of columns sharing a name, the first).
+    nlohmann::json object(std::size_t row) const;
+};
+
+// An ingested result as `campaign verify` checks it.
+struct IngestedRun {
+    std::string job_id;
+    std::string result_json;             // result.json as ingested
+    std::optional<std::string> manifest; // as the solver wrote it; absent before manifests
 };
 
 struct JobState {
@@ -76,6 +97,10 @@ public:
     JobState state(const std::string& job_id); // throws for an unknown job
     std::vector<JobRow> jobs(const std::string& campaign,
                              const std::string& current_solver_version);
+    // The jobs among ids that the database knows, in the order of ids, without coordinates:
+    // what `campaign plan` sees of a grid that may not be linked to its campaign yet.
+    std::vector<JobRow> known_jobs(const std::vector<std::string>& ids,
+                                   const std::string& current_solver_version);
 
     // started_at is Unix time in seconds, as the runner measures it. A job run by the local
     // backend has no Slurm task: slurm_job_id is cleared unless given.
@@ -90,19 +115,30 @@ public:
     // as Slurm tasks are left alone: they outlive their manager.
     long long requeue_running();
 
-    // Records a finished run from its directory (result.json, result.sha256 and clump.csv):
-    // the result, its time series and the job's completion, in one transaction. An empty
-    // expected_solver_version accepts a result from any solver. Without wall_time_s the job's
-    // wall time runs from its started_at to now. Throws, changing nothing, when the files are
-    // missing, corrupt or not a completed result.
+    // Records a finished run from its directory (result.json, clump.csv, and the manifest the
+    // solver wrote, which the result keeps): the result, its time series and the job's
+    // completion, in one transaction. An empty expected_solver_version accepts a result from
+    // any solver. Without wall_time_s the job's wall time runs from its started_at to now.
+    // Throws, changing nothing, when the files are missing, corrupt, do not match their
+    // manifest, or are not a completed result. The backends hand over only runs with a
+    // manifest (job_directory.hpp, run_is_complete).
     void ingest(const std::string& job_id, const std::filesystem::path& run_directory,
                 const std::string& expected_solver_version,
                 std::optional<double> wall_time_s = std::nullopt);
 
+    // Every ingested result, or a campaign's; for `campaign verify`.
+    std::vector<IngestedRun> ingested_runs(const std::string& campaign = "");
+    // What `campaign verify` found wrong with a result's files; nothing: they are sound.
+    void record_damage(const std::string& job_id, const std::optional<std::string>& damage);
+    // Results whose files are known to be damaged.
+    long long damaged_results();
+    // False for a database from before schema version 2, opened read-only: it records no
+    // manifests and no damage.
+    bool records_file_checks();
+
     long long count(std::string_view table);
     std::string integrity_check(); // "ok" when the file is sound
-    // The rows of one SQL statement, each an object from column name to value.
-    nlohmann::json query(const std::string& sql);
+    QueryResult query(const std::string& sql);
 
     const std::filesystem::path& file() const { return database_.file(); }
 

@@ -87,7 +87,16 @@ CREATE TABLE manager_lock (
 );
 )sql";
 
-constexpr std::array migrations{initial_schema};
+// Version 2 (issue 18). A result keeps the manifest its solver wrote (every file of the run
+// directory with its SHA-256), so that `campaign verify` can check the files against the
+// database long after the run; damage is what verify last found wrong with them (NULL: nothing
+// known), so that no query serves a damaged result without saying so.
+constexpr std::string_view checked_files = R"sql(
+ALTER TABLE results ADD COLUMN manifest TEXT;
+ALTER TABLE results ADD COLUMN damage TEXT;
+)sql";
+
+constexpr std::array migrations{initial_schema, checked_files};
 
 int user_version(sqlite::Database& database) {
     auto statement = database.prepare("PRAGMA user_version");
@@ -107,6 +116,10 @@ void require_known_version(sqlite::Database& database, int version) {
 
 int Store::schema_version() {
     return static_cast<int>(migrations.size());
+}
+
+bool Store::records_file_checks() {
+    return user_version(database_) >= 2;
 }
 
 void configure_connection(sqlite::Database& database, bool writable) {

@@ -45,8 +45,8 @@ std::string number(double value) {
 
 } // namespace
 
-std::string comparison_csv(const TableSpec& table, const std::string& paper_csv,
-                           const std::vector<ResultRow>& results) {
+ComparisonTable comparison_table(const TableSpec& table, const std::string& paper_csv,
+                                 const std::vector<ResultRow>& results) {
     std::istringstream lines(paper_csv);
     std::string header_line;
     std::getline(lines, header_line);
@@ -57,6 +57,7 @@ std::string comparison_csv(const TableSpec& table, const std::string& paper_csv,
     if (keys.size() != table.rows.size())
         throw SpecError(table.paper.string() + ": lacks a column the table's rows name");
 
+    ComparisonTable comparison;
     std::ostringstream out;
     for (const std::size_t k : keys)
         out << header[k] << ',';
@@ -79,8 +80,12 @@ std::string comparison_csv(const TableSpec& table, const std::string& paper_csv,
             }
             if (match) matching.push_back(&row);
         }
-        for (const std::size_t k : keys)
+        std::string row_name;
+        for (const std::size_t k : keys) {
             out << cells[k] << ',';
+            row_name += (row_name.empty() ? "" : " ") + header[k] + "=" + cells[k];
+        }
+        if (matching.empty()) comparison.missing_rows.push_back(row_name);
         for (std::size_t q = 0; q < quantities.size(); ++q) {
             const std::string column = result_column(header[quantities[q]]);
             double sum = 0.0, sum_squares = 0.0;
@@ -99,12 +104,16 @@ std::string comparison_csv(const TableSpec& table, const std::string& paper_csv,
                 count > 1 ? std::sqrt(std::max(0.0, (sum_squares - count * mean * mean) /
                                                         static_cast<double>(count - 1)))
                           : NAN;
-            out << cells[quantities[q]] << ',' << number(mean) << ',' << number(scatter) << ','
-                << number((mean - paper) / paper) << (q + 1 < quantities.size() ? "," : "");
+            // A row no job matched says so: an empty cell would read as a measurement that
+            // came out empty.
+            out << cells[quantities[q]] << ',' << (matching.empty() ? "missing" : number(mean))
+                << ',' << number(scatter) << ',' << number((mean - paper) / paper)
+                << (q + 1 < quantities.size() ? "," : "");
         }
         out << ',' << matching.size() << '\n';
     }
-    return out.str();
+    comparison.csv = out.str();
+    return comparison;
 }
 
 } // namespace remora::campaign

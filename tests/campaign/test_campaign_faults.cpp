@@ -147,12 +147,13 @@ TEST_F(CampaignFaults, HangingSolverIsKilledAtTheTimeoutAndTheCampaignGoesOn) {
 // A job whose finished run could not be ingested (its result from another solver version, as
 // when the solver is rebuilt while a campaign runs) is failed; --retry-failed must run it
 // afresh rather than offer the same run directory to the ingest again. The stand-in stamps
-// each result with $REMORA_TEST_RESULT_VERSION and answers --version with
-// $REMORA_TEST_SOLVER_VERSION.
+// each result with $REMORA_TEST_RESULT_VERSION (and writes the manifest again, as a solver of
+// that version would have) and answers --version with $REMORA_TEST_SOLVER_VERSION.
 TEST_F(CampaignFaults, RetriedJobWhoseResultWasRejectedRunsAfresh) {
     write_wrapper("if [ \"$1\" = run ]; then '" + solver_binary +
                   "' \"$@\" || exit $?; sed -i -E 's/(\"solver_version\": *\")[^\"]*/\\1'"
-                  "\"$REMORA_TEST_RESULT_VERSION\"'/' \"$4/result.json\"; exit 0; fi\n");
+                  "\"$REMORA_TEST_RESULT_VERSION\"'/' \"$4/result.json\"; cd \"$4\" && "
+                  "sha256sum $(ls | grep -v '^manifest.sha256$') > manifest.sha256; exit 0; fi\n");
     const fs::path spec = write_spec();
     setenv("REMORA_TEST_SOLVER_VERSION", "two", 1);
     setenv("REMORA_TEST_RESULT_VERSION", "one", 1);

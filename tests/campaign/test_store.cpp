@@ -107,10 +107,10 @@ protected:
 TEST_F(StoreTest, CreatesSchemaInWalModeWithUserVersion) {
     Store store = Store::open(database);
     EXPECT_TRUE(fs::exists(database));
-    EXPECT_EQ(Store::schema_version(), 1);
-    EXPECT_EQ(store.query("PRAGMA user_version")[0]["user_version"], 1);
-    EXPECT_EQ(store.query("PRAGMA journal_mode")[0]["journal_mode"], "wal");
-    EXPECT_EQ(store.query("PRAGMA foreign_keys")[0]["foreign_keys"], 1);
+    EXPECT_EQ(Store::schema_version(), 2);
+    EXPECT_EQ(store.query("PRAGMA user_version").at(0, "user_version"), 2);
+    EXPECT_EQ(store.query("PRAGMA journal_mode").at(0, "journal_mode"), "wal");
+    EXPECT_EQ(store.query("PRAGMA foreign_keys").at(0, "foreign_keys"), 1);
     for (const char* table : {"campaigns", "jobs", "campaign_jobs", "results", "series"})
         EXPECT_EQ(store.count(table), 0) << table;
     EXPECT_THROW(store.count("sqlite_master; DROP TABLE jobs"), std::invalid_argument);
@@ -120,7 +120,7 @@ TEST_F(StoreTest, ReopeningKeepsDataAndVersion) {
     store_with_jobs();
     Store store = Store::open(database);
     EXPECT_EQ(store.count("jobs"), 3);
-    EXPECT_EQ(store.query("PRAGMA user_version")[0]["user_version"], 1);
+    EXPECT_EQ(store.query("PRAGMA user_version").at(0, "user_version"), 2);
     EXPECT_EQ(store.integrity_check(), "ok");
 }
 
@@ -166,7 +166,7 @@ TEST_F(StoreTest, JobLifecycle) {
 TEST_F(StoreTest, IngestFillsResultColumnsAndSeries) {
     Store store = store_with_jobs();
     store.ingest("a", run, m1_version, 21.5);
-    const auto row = store.query("SELECT * FROM results WHERE job_id = 'a'").at(0);
+    const auto row = store.query("SELECT * FROM results WHERE job_id = 'a'").object(0);
     EXPECT_EQ(row["particles"], 13099);
     EXPECT_EQ(row["estimator"], "early_radius");
     EXPECT_DOUBLE_EQ(row["mach"].get<double>(), 1.0441875370802827);
@@ -178,7 +178,7 @@ TEST_F(StoreTest, IngestFillsResultColumnsAndSeries) {
     EXPECT_EQ(row["solver_version"], m1_version);
     EXPECT_EQ(nlohmann::json::parse(row["result_json"].get<std::string>())["steps"], 291);
     EXPECT_EQ(store.count("series"), clump_rows());
-    const auto first = store.query("SELECT * FROM series WHERE sample = 0").at(0);
+    const auto first = store.query("SELECT * FROM series WHERE sample = 0").object(0);
     EXPECT_EQ(first["speed"], 500.0);
     EXPECT_EQ(first["x"], 0.2);
     const auto state = store.state("a");
@@ -262,7 +262,7 @@ TEST_F(StoreTest, RejectsResultValuesOfTheWrongKindForTheirColumn) {
     huge["drag"]["remoras"]["max"] = 7.0;
     write_text(run / "result.json", huge.dump());
     store.ingest("a", run, m1_version);
-    const auto row = store.query("SELECT mach, remoras_max FROM results").at(0);
+    const auto row = store.query("SELECT mach, remoras_max FROM results").object(0);
     EXPECT_DOUBLE_EQ(row["mach"].get<double>(), 18446744073709551615.0);
     EXPECT_EQ(row["remoras_max"], 7);
 }
@@ -353,7 +353,7 @@ TEST_F(StoreTest, ManagerLockTakesOverFromADeadManager) {
     leave_lock(database, child, std::nullopt, this_host());
     {
         const ManagerLock lock(store, "drag");
-        EXPECT_EQ(store.query("SELECT pid FROM manager_lock")[0]["pid"], getpid());
+        EXPECT_EQ(store.query("SELECT pid FROM manager_lock").at(0, "pid"), getpid());
     }
     // A live pid that started at another time is a reused pid, not the manager.
     leave_lock(database, getppid(), -1, this_host());
@@ -377,8 +377,8 @@ TEST_F(StoreTest, ReadOnlyQueriesWorkAndWritesFail) {
     store_with_jobs().ingest("a", run, m1_version);
     Store reader = Store::open_read_only(database);
     const auto rows = reader.query("SELECT id, status FROM jobs ORDER BY id");
-    ASSERT_EQ(rows.size(), 3u);
-    EXPECT_EQ(rows[0], (nlohmann::json{{"id", "a"}, {"status", "done"}}));
+    ASSERT_EQ(rows.rows.size(), 3u);
+    EXPECT_EQ(rows.object(0), (nlohmann::json{{"id", "a"}, {"status", "done"}}));
     EXPECT_NE(message_of([&] { reader.query("DELETE FROM jobs"); }).find("readonly"),
               std::string::npos);
     EXPECT_NE(message_of([&] { reader.query("SELECT 1; DELETE FROM jobs"); }).find("one statement"),

@@ -32,7 +32,7 @@ TEST(ComparisonTable, MatchesTheExpectedCsv) {
         "h_ij_relative_difference,seeds\n"
         "1/3,1,0.2,0.22,0.01414,0.1,2.0,2.3,0.1414,0.15,2\n"
         "1,2,0.1,0.08,,-0.2,1.0,,,,1\n";
-    EXPECT_EQ(comparison_csv(table, paper, results), expected);
+    EXPECT_EQ(comparison_table(table, paper, results).csv, expected);
 }
 
 } // namespace

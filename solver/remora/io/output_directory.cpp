@@ -1,10 +1,15 @@
 #include "remora/io/output_directory.hpp"
 
+#include "remora/io/sha256.hpp"
 #include "remora/spec/schema.hpp"
 
+#include <algorithm>
 #include <cstdlib>
+#include <fstream>
+#include <stdexcept>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 namespace remora {
 
@@ -15,6 +20,16 @@ fs::path absolute_target(fs::path target) {
     if (target.empty()) throw SpecError("--out: the output directory path is empty");
     return fs::absolute(std::move(target));
 }
+
+// The last file written: everything it lists is complete by now.
+void write_manifest(const fs::path& directory) {
+    const fs::path file = directory / manifest_file_name;
+    std::ofstream stream(file, std::ios::binary);
+    stream << directory_manifest(directory);
+    stream.close();
+    if (!stream) throw std::runtime_error("cannot write " + file.string());
+}
+
 } // namespace
 
 OutputDirectory::OutputDirectory(fs::path target, bool overwrite)
@@ -39,7 +54,20 @@ OutputDirectory::~OutputDirectory() {
     fs::remove_all(staging_, ignored);
 }
 
+std::string directory_manifest(const fs::path& directory) {
+    std::vector<std::string> files;
+    for (const auto& entry : fs::recursive_directory_iterator(directory))
+        if (entry.is_regular_file() && entry.path() != directory / manifest_file_name)
+            files.push_back(entry.path().lexically_relative(directory).generic_string());
+    std::sort(files.begin(), files.end());
+    std::string manifest;
+    for (const std::string& file : files)
+        manifest += sha256_file_hex(directory / file) + "  " + file + "\n";
+    return manifest;
+}
+
 void OutputDirectory::commit() {
+    write_manifest(staging_);
     // With --overwrite, the old directory is moved aside first and removed only once the new
     // one is in place, so a failure never leaves neither.
     fs::path displaced;
