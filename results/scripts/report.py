@@ -430,7 +430,7 @@ def profile_section(report):
             "a less compact core. What may differ from the study: how far its diffuse clump "
             "spread (it gives no radius), and whether its comparison held the clump's outer "
             "radius fixed while spreading only the core; a diffuse clump no larger than 2 h_ij "
-            "would test that.\n")
+            "is the diffuse_core clump of 'A diffuse clump, under both rules' below.\n")
     report.figure("fig_cross_sections.png",
                   "Column density of the compact and the diffuse clump (seed 1, last snapshot), "
                   "smoothed with h_ij and projected along the motion, with the 10%-of-compact-peak "
@@ -570,7 +570,10 @@ def main():
             report.add(line)
     else:
         report.add("## What sets the drag\n")
-        report.add(f"*{arguments.scheme_db}: no such database (`make scheme-space`).*\n")
+        report.add(f"*Not remade here: {arguments.scheme_db} is not on this machine. "
+                   "`results/scheme_space.md` holds the section as `make scheme-space` last "
+                   "wrote it (issue 10, under the kernel-weighted h rule, remora's default "
+                   "then).*\n")
     report.add(f"\n*Generated {datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC.*")
     report.write()
 
