@@ -83,6 +83,8 @@ int main(int argc, char** argv) {
     std::string scene_file;
     remora::RunOptions options;
     int threads = 0;
+    // A stated range: CLI::PositiveNumber's message printed the largest double, 309 digits.
+    const CLI::Range thread_count(1, 4096);
     CLI::App* run = app.add_subcommand("run", "Run a scene and write its outputs");
     run->add_option("scene", scene_file, "Scene JSON file")->required();
     run->add_option("--out", options.out, "Output directory (appears only when complete)")
@@ -90,7 +92,7 @@ int main(int argc, char** argv) {
     run->add_flag("--quiet", options.quiet, "No progress or summary output");
     run->add_flag("--overwrite", options.overwrite, "Replace an existing output directory");
     run->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all)")
-        ->check(CLI::PositiveNumber);
+        ->check(thread_count);
 
     CLI::App* ic = app.add_subcommand("ic", "Initial conditions");
     ic->require_subcommand(1);
@@ -102,7 +104,7 @@ int main(int argc, char** argv) {
     export_ic->add_option("--out", export_file, "The HDF5 file to write")->required();
     export_ic->add_flag("--overwrite", overwrite_export, "Replace an existing file");
     export_ic->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all)")
-        ->check(CLI::PositiveNumber);
+        ->check(thread_count);
 
     try {
         app.parse(argc, argv);

@@ -126,6 +126,18 @@ const std::vector<BadScene> bad_scenes = {
       "not an HDF5 file"}},
 };
 
+// Issue 18: --threads 0 was refused with a 309-digit upper bound.
+TEST_F(SolverCommandLine, ThreadCountOutOfRangeIsRefusedBriefly) {
+    const SolverOutcome outcome =
+        run_solver({"run", write_tiny_scene().string(), "--out", out.string(), "--threads", "0"});
+    EXPECT_EQ(outcome.exit_code, exit_bad_input);
+    EXPECT_NE(outcome.error_output.find("--threads: Value 0 not in range 1 to 4096"),
+              std::string::npos)
+        << outcome.error_output;
+    EXPECT_LT(outcome.error_output.size(), 200u) << outcome.error_output;
+    EXPECT_FALSE(fs::exists(out));
+}
+
 class RejectsBadScene : public SolverCommandLine, public ::testing::WithParamInterface<BadScene> {};
 
 TEST_P(RejectsBadScene, ExitsTwoNamingFileAndFieldWithoutOutput) {
