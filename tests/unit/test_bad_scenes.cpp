@@ -138,6 +138,29 @@ TEST_F(SolverCommandLine, ThreadCountOutOfRangeIsRefusedBriefly) {
     EXPECT_FALSE(fs::exists(out));
 }
 
+// Issue 18: --overwrite replaced a regular file, and --out . ran the whole scene before its
+// rename failed; both are refused before the run, leaving the file and the directory as they
+// were.
+TEST_F(SolverCommandLine, OverwriteRefusesAFileAndTheWorkingDirectory) {
+    const fs::path scene = write_tiny_scene();
+    std::ofstream(out) << "a user's notes";
+    SolverOutcome outcome =
+        run_solver({"run", scene.string(), "--out", out.string(), "--overwrite", "--quiet"});
+    EXPECT_EQ(outcome.exit_code, exit_bad_input);
+    EXPECT_NE(outcome.error_output.find("is a file, not an output directory"), std::string::npos)
+        << outcome.error_output;
+    EXPECT_EQ(read_text(out), "a user's notes");
+
+    const fs::path before = fs::current_path();
+    fs::current_path(scratch);
+    outcome = run_solver({"run", scene.string(), "--out", ".", "--overwrite", "--quiet"});
+    fs::current_path(before);
+    EXPECT_EQ(outcome.exit_code, exit_bad_input);
+    EXPECT_NE(outcome.error_output.find("is the working directory"), std::string::npos)
+        << outcome.error_output;
+    EXPECT_EQ(partial_siblings(scratch), std::vector<std::string>{}) << "left in " << scratch;
+}
+
 class RejectsBadScene : public SolverCommandLine, public ::testing::WithParamInterface<BadScene> {};
 
 TEST_P(RejectsBadScene, ExitsTwoNamingFileAndFieldWithoutOutput) {

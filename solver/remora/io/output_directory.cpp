@@ -33,10 +33,20 @@ void write_manifest(const fs::path& directory) {
 } // namespace
 
 OutputDirectory::OutputDirectory(fs::path target, bool overwrite)
-    : target_(absolute_target(std::move(target))), overwrite_(overwrite) {
+    : target_(absolute_target(std::move(target)).lexically_normal()), overwrite_(overwrite) {
     if (target_.filename().empty()) target_ = target_.parent_path();
     if (fs::exists(target_) && !overwrite_)
         throw SpecError(target_.string() + ": output directory already exists (use --overwrite)");
+    // Refused before the run rather than at the final rename: --overwrite replaces an output
+    // directory, never a file, and never the directory the command runs in or one above it.
+    if (fs::exists(target_) && !fs::is_directory(target_))
+        throw SpecError(target_.string() +
+                        ": is a file, not an output directory (--overwrite replaces directories)");
+    const fs::path here = fs::current_path().lexically_normal();
+    const auto [ends, _] = std::mismatch(target_.begin(), target_.end(), here.begin(), here.end());
+    if (ends == target_.end())
+        throw SpecError(target_.string() +
+                        ": is the working directory or holds it; write the run elsewhere");
     const fs::path parent = target_.parent_path();
     if (!fs::is_directory(parent))
         throw SpecError(target_.string() + ": parent directory " + parent.string() +
