@@ -18,16 +18,12 @@ import numpy as np
 import rule_section
 import scheme_space
 import study
-from study import g, table
+from study import g, pm, table
 
 COLUMNS = [("r_eff", "r_eff_mpc", "R_eff (Mpc)"), ("r_eff_over_h_clump", "r_eff_over_h_clump",
                                                    "R/h_clump"),
            ("r_eff_over_h_hot", "r_eff_over_h_hot", "R/h_hot"),
            ("r_eff_over_h_ij", "r_eff_over_h_ij", "R/h_ij")]
-
-
-def pm(mean, scatter, digits=3):
-    return g(mean, digits) if math.isnan(scatter) else f"{g(mean, digits)} ± {g(scatter, 2)}"
 
 
 class Report:

@@ -8,16 +8,12 @@ import math
 import numpy as np
 
 import study
-from study import g, table
+from study import g, pm, table
 
 # Each rule and the suffix of its campaigns' names.
 RULES = {"neighbour_count": "", "weighted_count": "_weighted_count"}
 TITLES = {"neighbour_count": "neighbour count", "weighted_count": "weighted count"}
 METHODS = ["arithmetic", "geometric", "harmonic", "kernel_average"]
-
-
-def pm(mean, scatter, digits=3):
-    return g(mean, digits) if math.isnan(scatter) else f"{g(mean, digits)} ± {g(scatter, 2)}"
 
 
 def runs_by_rule(database, campaign):

@@ -65,6 +65,11 @@ def g(value, digits=3):
     return f"{value:.{digits}g}"
 
 
+def pm(mean, scatter, digits=3):
+    """A mean ± its scatter for a Markdown table; the mean alone where there is no scatter."""
+    return g(mean, digits) if math.isnan(scatter) else f"{g(mean, digits)} ± {g(scatter, 2)}"
+
+
 def table(header, rows):
     """A Markdown table."""
     lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]

@@ -86,18 +86,6 @@ double minimum_image(double separation, double length) {
 
 enum class ForceKernel { arithmetic, geometric, harmonic, kernel_average, split };
 
-const char* rule_name(SmoothingLengthRule rule) {
-    switch (rule) {
-    case SmoothingLengthRule::neighbour_count:
-        return "neighbour_count";
-    case SmoothingLengthRule::weighted_count:
-        return "weighted_count";
-    case SmoothingLengthRule::mass:
-        return "mass";
-    }
-    return "unknown";
-}
-
 const char* kernel_name(ForceKernel kernel) {
     switch (kernel) {
     case ForceKernel::arithmetic:
@@ -484,9 +472,9 @@ TEST_P(WholeStepOracle, SolverMatchesBruteForceReference) {
                 reference.heating_scale[i],
             id);
     }
-    std::printf("oracle %-15s %-14s %-9s  h %.1e  rho %.1e  a %.1e  du/dt %.1e\n", rule_name(rule),
-                kernel_name(kernel), density_name(density_form), h_error.error, density_error.error,
-                acceleration_error.error, heating_error.error);
+    std::printf("oracle %-15s %-14s %-9s  h %.1e  rho %.1e  a %.1e  du/dt %.1e\n",
+                to_string(rule).c_str(), kernel_name(kernel), density_name(density_form),
+                h_error.error, density_error.error, acceleration_error.error, heating_error.error);
     RecordProperty("max_h_error", std::to_string(h_error.error));
     RecordProperty("max_density_error", std::to_string(density_error.error));
     RecordProperty("max_acceleration_error", std::to_string(acceleration_error.error));
@@ -507,8 +495,8 @@ INSTANTIATE_TEST_SUITE_P(
                                          ForceKernel::split),
                        ::testing::Values(DensityForm::gather, DensityForm::symmetric)),
     [](const ::testing::TestParamInfo<Combination>& info) {
-        return std::string(rule_name(std::get<0>(info.param))) + "_" +
-               kernel_name(std::get<1>(info.param)) + "_" + density_name(std::get<2>(info.param));
+        return to_string(std::get<0>(info.param)) + "_" + kernel_name(std::get<1>(info.param)) +
+               "_" + density_name(std::get<2>(info.param));
     });
 
 // The largest difference between two references' accelerations, against the first's scale.
