@@ -1,5 +1,15 @@
 include(GoogleTest)
 
+# Test code is compiled at -O1 with its heaviest headers precompiled: it is most of the build,
+# and CI builds it three times (Release, sanitized, and the fuzz build's share). The code under
+# test keeps the build's optimisation in its libraries; without -ffast-math GCC does not reorder
+# floating-point arithmetic at any level, so the tests' own arithmetic gives the same bits.
+function(remora_test_compile_options target)
+  target_compile_options(${target} PRIVATE -O1)
+  target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <filesystem>
+                            <string> <vector>)
+endfunction()
+
 add_library(remora_test_support STATIC support/scenes.cpp support/scheme_variants.cpp
             support/solver_process.cpp)
 target_include_directories(remora_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -18,6 +28,7 @@ function(remora_test_suite name label)
     REMORA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     REMORA_SOLVER_BINARY="$<TARGET_FILE:solver>")
   add_dependencies(${name}_tests solver)
+  remora_test_compile_options(${name}_tests)
   gtest_discover_tests(${name}_tests PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60 ${ARGN})
 endfunction()
 

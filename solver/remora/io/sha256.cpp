@@ -121,7 +121,9 @@ std::string sha256_file_hex(const std::filesystem::path& file) {
     if (!stream)
         throw std::runtime_error("cannot read " + file.string() + ": " + std::strerror(errno));
     Sha256 hash;
-    std::vector<char> buffer(1 << 20);
+    // 64 KiB reads reach the disk's speed; a larger buffer only costs its zeroing on every call,
+    // which dominated the ingest of small run directories.
+    std::vector<char> buffer(1 << 16);
     while (stream.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) ||
            stream.gcount() > 0)
         hash.update(std::string_view(buffer.data(), static_cast<std::size_t>(stream.gcount())));
