@@ -21,7 +21,7 @@ endif
 
 DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libhdf5-dev libfftw3-dev libeigen3-dev \
 	nlohmann-json3-dev libsqlite3-dev libgtest-dev libbenchmark-dev libvalijson-dev \
-	libcli11-dev python3-h5py python3-numpy python3-matplotlib
+	libcli11-dev python3-h5py python3-numpy python3-matplotlib python3-yt
 
 .PHONY: all deps configure build test bench vectorisation speed time-steps estimators scheme-space \
 	clump-heating fuzz reproduce campaigns figures report clean

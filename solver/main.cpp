@@ -1,10 +1,12 @@
 // solver: runs one SPH scene, or writes its initial conditions for another code.
-//   solver run SCENE.json --out DIR [--quiet] [--overwrite] [--threads N]
-//   solver ic export SCENE.json --out FILE.hdf5 [--overwrite] [--threads N]
-// Exit codes: 0 done, 2 bad input (spec, files, output directory), 3 numerical failure,
-// 1 anything else (out of memory among them, said so).
+//   solver run SCENE.json --out DIR [--quiet] [--overwrite] [--threads N] [--memory-limit SIZE]
+//   solver ic export SCENE.json --out FILE.hdf5 [--overwrite] [--threads N] [--memory-limit SIZE]
+// Exit codes: 0 done, 2 bad input (spec, files, output directory, a scene whose estimated
+// memory exceeds the memory available), 3 numerical failure, 1 anything else (out of memory
+// among them, said so).
 #include "remora/health.hpp"
 #include "remora/ic/export_initial_conditions.hpp"
+#include "remora/memory_estimate.hpp"
 #include "remora/run.hpp"
 #include "remora/spec/scene_file.hpp"
 #include "remora/spec/schema.hpp"
@@ -14,10 +16,12 @@
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <new>
+#include <optional>
 
 namespace {
 
@@ -60,7 +64,7 @@ int run_command(const std::string& scene_file, const remora::RunOptions& options
 }
 
 int export_command(const std::string& scene_file, const std::filesystem::path& out, bool overwrite,
-                   int threads) {
+                   int threads, std::optional<double> memory_limit) {
     if (threads > 0) omp_set_num_threads(threads);
     const remora::Scene scene = remora::load_scene(scene_file);
     const std::filesystem::path directory = std::filesystem::absolute(out).parent_path();
@@ -68,6 +72,10 @@ int export_command(const std::string& scene_file, const std::filesystem::path& o
         throw remora::SpecError(out.string() + ": no such directory " + directory.string());
     if (std::filesystem::exists(out) && !overwrite)
         throw remora::SpecError(out.string() + ": exists (--overwrite replaces it)");
+    // The export assembles the scene and evaluates its first forces as a run does: the same
+    // estimate, refused before anything is allocated.
+    remora::require_memory(scene, remora::estimate_memory(scene),
+                           remora::memory_limit(memory_limit));
     const std::size_t count = remora::export_initial_conditions(scene, out);
     std::printf("%s: %zu particles written to %s\n", scene.name.c_str(), count, out.c_str());
     return 0;
@@ -85,6 +93,13 @@ int main(int argc, char** argv) {
     int threads = 0;
     // A stated range: CLI::PositiveNumber's message printed the largest double, 309 digits.
     const CLI::Range thread_count(1, 4096);
+    // A whole number and an optional unit, every unit a power of 1024 (K and KiB alike, M, G,
+    // T; any case), which CLI11's AsSizeValue turns into bytes.
+    std::uint64_t memory_limit_bytes = 0;
+    const char* memory_limit_help =
+        "Refuse the scene when its estimated memory exceeds SIZE (e.g. 800M, 2G, 512MiB; powers "
+        "of 1024, a bare number is bytes), as it is refused when it exceeds the memory available "
+        "(MemAvailable, the cgroup's limit, ulimit -v)";
     CLI::App* run = app.add_subcommand("run", "Run a scene and write its outputs");
     run->add_option("scene", scene_file, "Scene JSON file")->required();
     run->add_option("--out", options.out, "Output directory (appears only when complete)")
@@ -93,6 +108,9 @@ int main(int argc, char** argv) {
     run->add_flag("--overwrite", options.overwrite, "Replace an existing output directory");
     run->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all)")
         ->check(thread_count);
+    CLI::Option* run_memory_limit =
+        run->add_option("--memory-limit", memory_limit_bytes, memory_limit_help)
+            ->transform(CLI::AsSizeValue(false));
 
     CLI::App* ic = app.add_subcommand("ic", "Initial conditions");
     ic->require_subcommand(1);
@@ -105,6 +123,9 @@ int main(int argc, char** argv) {
     export_ic->add_flag("--overwrite", overwrite_export, "Replace an existing file");
     export_ic->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all)")
         ->check(thread_count);
+    CLI::Option* export_memory_limit =
+        export_ic->add_option("--memory-limit", memory_limit_bytes, memory_limit_help)
+            ->transform(CLI::AsSizeValue(false));
 
     try {
         app.parse(argc, argv);
@@ -112,8 +133,13 @@ int main(int argc, char** argv) {
         const int code = app.exit(error);
         return code == 0 ? 0 : exit_bad_input;
     }
+    std::optional<double> memory_limit;
+    if (*run_memory_limit || *export_memory_limit)
+        memory_limit = static_cast<double>(memory_limit_bytes);
     try {
-        if (*export_ic) return export_command(scene_file, export_file, overwrite_export, threads);
+        if (*export_ic)
+            return export_command(scene_file, export_file, overwrite_export, threads, memory_limit);
+        options.memory_limit = memory_limit;
         return run_command(scene_file, options, threads);
     } catch (const remora::SpecError& error) {
         std::cerr << "error: " << error.what() << '\n';

@@ -51,7 +51,8 @@ add_test(NAME snapshot_opens_in_h5py
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/snapshot_h5py.sh $<TARGET_FILE:solver>
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(snapshot_opens_in_h5py PROPERTIES LABELS unit)
-add_test(NAME snapshot_projects_in_yt
+# Runs, never skips: without python3-yt (`make deps`) it fails, so that CI checks yt's reading.
+add_test(NAME snapshot_loads_in_yt
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/snapshot_yt.sh $<TARGET_FILE:solver>
                  ${CMAKE_SOURCE_DIR})
-set_tests_properties(snapshot_projects_in_yt PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+set_tests_properties(snapshot_loads_in_yt PROPERTIES LABELS unit)

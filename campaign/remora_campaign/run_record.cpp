@@ -1,6 +1,7 @@
 #include "remora_campaign/run_record.hpp"
 
 #include "remora/io/output_directory.hpp"
+#include "remora/io/output_units.hpp"
 #include "remora/spec/schema.hpp"
 #include "remora_campaign/canonical.hpp"
 
@@ -120,12 +121,26 @@ double parse_number(const std::string& field, const std::string& where) {
     return value;
 }
 
+// The header's name for a quantity: with the unit of an astro or a code-unit scene (time_gyr,
+// time_code), or bare as solvers before issue 18 wrote it (internal units; the record then
+// has no "units", which is how the database's astro views tell them apart).
+std::optional<std::string> column_named(const std::map<std::string, std::size_t>& columns,
+                                        const std::string& base, std::optional<Quantity> quantity) {
+    std::vector<std::string> names;
+    if (quantity)
+        for (const UnitSystemName system : {UnitSystemName::astro, UnitSystemName::code})
+            names.push_back(OutputUnits(system).column(base, *quantity));
+    names.push_back(base);
+    for (const std::string& name : names)
+        if (columns.contains(name)) return name;
+    return std::nullopt;
+}
+
 std::optional<double> field_of(const std::vector<std::string>& fields,
                                const std::map<std::string, std::size_t>& columns,
-                               const std::string& name, const std::string& where) {
-    const auto column = columns.find(name);
-    if (column == columns.end()) return std::nullopt;
-    return parse_number(fields[column->second], where + ", column " + name);
+                               const std::optional<std::string>& name, const std::string& where) {
+    if (!name) return std::nullopt;
+    return parse_number(fields[columns.at(*name)], where + ", column " + *name);
 }
 
 std::string strip_carriage_return(std::string line) {
@@ -159,8 +174,15 @@ std::vector<SeriesSample> parse_clump_csv(const std::string& text, const std::st
     const auto header = split_fields(strip_carriage_return(line));
     for (std::size_t index = 0; index < header.size(); ++index)
         columns[header[index]] = index;
-    if (!columns.contains("time"))
-        throw std::runtime_error(source + " has no 'time' column in its header");
+    const auto time = column_named(columns, "time", Quantity::time);
+    if (!time)
+        throw std::runtime_error(source + " has no time column (time_gyr, time_code or time) in " +
+                                 "its header");
+    const auto speed = column_named(columns, "speed", Quantity::velocity);
+    const auto x = column_named(columns, "x", Quantity::length);
+    const auto relative_vx = column_named(columns, "relative_vx", Quantity::velocity);
+    const auto forcing_fx = column_named(columns, "forcing_fx", Quantity::force);
+    const auto remoras = column_named(columns, "remoras", std::nullopt);
 
     std::vector<SeriesSample> samples;
     for (int number = 2; std::getline(stream, line); ++number) {
@@ -172,10 +194,10 @@ std::vector<SeriesSample> parse_clump_csv(const std::string& text, const std::st
             throw std::runtime_error(where + " has " + std::to_string(fields.size()) +
                                      " fields, the header " + std::to_string(header.size()));
         samples.push_back(
-            {*field_of(fields, columns, "time", where), field_of(fields, columns, "speed", where),
-             field_of(fields, columns, "x", where), field_of(fields, columns, "relative_vx", where),
-             field_of(fields, columns, "forcing_fx", where),
-             field_of(fields, columns, "remoras", where)});
+            {*field_of(fields, columns, time, where), field_of(fields, columns, speed, where),
+             field_of(fields, columns, x, where), field_of(fields, columns, relative_vx, where),
+             field_of(fields, columns, forcing_fx, where),
+             field_of(fields, columns, remoras, where)});
     }
     return samples;
 }

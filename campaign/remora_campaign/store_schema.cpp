@@ -96,7 +96,72 @@ ALTER TABLE results ADD COLUMN manifest TEXT;
 ALTER TABLE results ADD COLUMN damage TEXT;
 )sql";
 
-constexpr std::array migrations{initial_schema, checked_files};
+// Version 3 (issue 18). What every measured column holds and in which unit, and the two
+// tables in astro units with the unit in each column's name. A column holds what its run wrote:
+// the scene's output units (remora/io/output_units.hpp: Gyr, Mpc, km/s, dyn for an astro scene;
+// "code" for a code-unit one), or, for a record without "units" (a solver before issue 18),
+// internal units, which series_astro converts: time by 1 Mpc / (km/s) = 977.79222168 Gyr and
+// force by 1e10 Msun km/s per that time = 6.4441923937e28 dyn (a test checks both against
+// OutputUnits). The results columns were already Mpc and dyn before.
+constexpr std::string_view documented_units = R"sql(
+CREATE TABLE column_units (
+    table_name TEXT NOT NULL,
+    column_name TEXT NOT NULL,
+    astro_unit TEXT NOT NULL,
+    meaning TEXT NOT NULL,
+    PRIMARY KEY (table_name, column_name)
+);
+INSERT INTO column_units VALUES
+    ('results', 'particles', 'count', 'gas particles'),
+    ('results', 'steps', 'count', 'time steps'),
+    ('results', 'wall_time_s', 's', 'the solver''s wall time'),
+    ('results', 'ns_per_particle_update', 'ns', 'wall time per particle update'),
+    ('results', 'mach', '1', 'initial clump speed over the hot sound speed'),
+    ('results', 'estimator', 'text', 'how r_eff was measured'),
+    ('results', 'r_eff', 'Mpc', 'effective drag radius'),
+    ('results', 'r_eff_over_h_clump', '1', 'r_eff / h_clump'),
+    ('results', 'r_eff_over_h_hot', '1', 'r_eff / h_hot'),
+    ('results', 'r_eff_over_h_ij', '1', 'r_eff / h_ij'),
+    ('results', 'h_clump', 'Mpc', 'mean clump smoothing length after the transient'),
+    ('results', 'h_hot', 'Mpc', 'mean hot smoothing length after the transient'),
+    ('results', 'h_ij', 'Mpc', 'h_clump and h_hot under the run''s symmetrisation'),
+    ('results', 'fit_r_eff', 'Mpc', 'r_eff of the Eq. 8 fit'),
+    ('results', 'fit_physical', 'boolean', 'whether the fit is physical'),
+    ('results', 'early_radius', 'Mpc', 'the early-time radius R0'),
+    ('results', 'force_mean', 'dyn', 'mean forcing force after the transient'),
+    ('results', 'force_error', 'dyn', 'its block-averaged standard error'),
+    ('results', 'remoras_max', 'count', 'most remoras at one time'),
+    ('results', 'energy_drift', '1', 'relative total-energy drift'),
+    ('results', 'momentum_change', '1', 'relative momentum change'),
+    ('series', 'sample', 'count', 'row of clump.csv'),
+    ('series', 'time', 'Gyr', 'time'),
+    ('series', 'speed', 'km/s', 'clump speed relative to the hot gas'),
+    ('series', 'x', 'Mpc', 'clump centre of mass, x'),
+    ('series', 'relative_vx', 'km/s', 'clump velocity relative to the hot gas, x'),
+    ('series', 'forcing_fx', 'dyn', 'forcing force, x'),
+    ('series', 'remoras', 'count', 'remoras under the main rule');
+CREATE VIEW results_astro AS
+SELECT r.job_id, r.solver_version, r.particles, r.steps, r.wall_time_s, r.ns_per_particle_update,
+       r.mach, r.estimator, r.r_eff AS r_eff_mpc, r.r_eff_over_h_clump, r.r_eff_over_h_hot,
+       r.r_eff_over_h_ij, r.h_clump AS h_clump_mpc, r.h_hot AS h_hot_mpc, r.h_ij AS h_ij_mpc,
+       r.fit_r_eff AS fit_r_eff_mpc, r.fit_physical, r.early_radius AS early_radius_mpc,
+       r.force_mean AS force_mean_dyn, r.force_error AS force_error_dyn, r.remoras_max,
+       r.energy_drift, r.momentum_change, r.damage
+FROM results r JOIN jobs j ON j.id = r.job_id
+WHERE json_extract(j.scene_json, '$.units') = 'astro';
+CREATE VIEW series_astro AS
+SELECT s.job_id, s.sample,
+       CASE WHEN json_extract(r.result_json, '$.units') IS NULL THEN s.time * 977.7922216807891
+            ELSE s.time END AS time_gyr,
+       s.speed AS speed_km_s, s.x AS x_mpc, s.relative_vx AS relative_vx_km_s,
+       CASE WHEN json_extract(r.result_json, '$.units') IS NULL
+            THEN s.forcing_fx * 6.444192393681437e28 ELSE s.forcing_fx END AS forcing_fx_dyn,
+       s.remoras
+FROM series s JOIN jobs j ON j.id = s.job_id JOIN results r ON r.job_id = s.job_id
+WHERE json_extract(j.scene_json, '$.units') = 'astro';
+)sql";
+
+constexpr std::array migrations{initial_schema, checked_files, documented_units};
 
 int user_version(sqlite::Database& database) {
     auto statement = database.prepare("PRAGMA user_version");

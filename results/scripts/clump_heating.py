@@ -17,7 +17,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from study import g, table
+from study import g, snapshot_units, table
 
 SCENE = Path(__file__).resolve().parents[2] / "solver" / "scenes" / "drag_mach1.json"
 TIMES = [0.0, 0.3, 0.6]
@@ -47,7 +47,7 @@ def clump_state(snapshot, scene):
         units = file["Units"].attrs
         velocity_cgs = units["Unit length in cgs (U_L)"] / units["Unit time in cgs (U_t)"]
         energy_cgs = gas["InternalEnergy"][:][clump] * velocity_cgs ** 2
-        positions = gas["Coordinates"][:][clump]
+        positions = gas["Coordinates"][:][clump] * snapshot_units(file)[0]
     gamma = scene["eos"]["gamma"]
     mu = scene["initial_conditions"]["mean_molecular_weight"]
     temperature = energy_cgs * (gamma - 1) * mu * PROTON_MASS_G / BOLTZMANN_ERG_K

@@ -158,8 +158,8 @@ def figure_remora_path(points, directory):
         return
     path = study.read_csv(point.run.directory / "remora_path.csv")
     figure, axes = plt.subplots(1, 2, figsize=(9, 4.2))
-    for ax, (first, second) in zip(axes, (("dx", "dy"), ("dx", "dz"))):
-        trace = ax.scatter(path[first], path[second], c=path["time"], s=4, cmap="viridis")
+    for ax, (first, second) in zip(axes, (("dx_mpc", "dy_mpc"), ("dx_mpc", "dz_mpc"))):
+        trace = ax.scatter(path[first], path[second], c=path["time_gyr"], s=4, cmap="viridis")
         ax.plot(path[first][path["remora"] == 1], path[second][path["remora"] == 1], ",",
                 color="k")
         for radius, colour, name in ((2 * point.h_ij, "tab:orange", "2 h$_{ij}$"),

@@ -263,11 +263,18 @@ def density_exponent(database):
 # --- Compact against diffuse clump: the column density and its cross section -----------------
 
 SOLAR_MASS_G = 1.98847e33
+MPC_CM = 3.0856775814913673e24
+KM_CM = 1e5
 
 
-def mass_unit_msun(snapshot):
-    """The snapshot's mass unit in Msun, from its Units group."""
-    return float(snapshot["Units"].attrs["Unit mass in cgs (U_M)"][()]) / SOLAR_MASS_G
+def snapshot_units(snapshot):
+    """The snapshot's length, mass and velocity units in Mpc, Msun and km/s, from its Units
+    group: remora wrote astro snapshots in Mpc, 1e10 Msun and km/s, and writes them in GADGET's
+    kpc, 1e10 Msun and km/s."""
+    units = snapshot["Units"].attrs
+    length, mass, time = (float(units[f"Unit {quantity} in cgs (U_{symbol})"][()])
+                          for quantity, symbol in (("length", "L"), ("mass", "M"), ("time", "t")))
+    return length / MPC_CM, mass / SOLAR_MASS_G, length / time / KM_CM
 
 
 def cubic_spline(q):
@@ -290,11 +297,12 @@ def column_density(snapshot_file, h_ij, half_width=0.35, pixels=281):
     the y-z plane about their centre of mass: (grid axis, column density in Msun / Mpc^2)."""
     import h5py
     with h5py.File(snapshot_file) as snapshot:
+        length, mass, _ = snapshot_units(snapshot)
         gas = snapshot["PartType0"]
         clump = gas["Phase"][:] == 1.0
-        positions = gas["Coordinates"][:][clump]
-        masses = gas["Masses"][:][clump] * mass_unit_msun(snapshot)
-        box = np.atleast_1d(snapshot["Header"].attrs["BoxSize"])
+        positions = gas["Coordinates"][:][clump] * length
+        masses = gas["Masses"][:][clump] * mass
+        box = np.atleast_1d(snapshot["Header"].attrs["BoxSize"]) * length
     box = np.resize(box, 3)
     offsets = positions - positions[0]
     offsets -= box * np.round(offsets / box)
@@ -349,18 +357,27 @@ def cross_sections(pair, snapshot_index):
     return areas, maps, threshold
 
 
+# radial.csv and remora_path.csv columns as solvers before issue 18 named them, without their
+# unit; they were already in these units (Mpc, km/s, Gyr), so only the names change.
+UNNAMED_UNITS = {"radius": "radius_mpc", "time": "time_gyr", "dx": "dx_mpc", "dy": "dy_mpc",
+                 "dz": "dz_mpc", "dvx": "dvx_km_s", "dvy": "dvy_km_s", "dvz": "dvz_km_s"}
+
+
 def read_csv(file):
+    """A run's radial.csv or remora_path.csv as arrays, keyed by the column names with their
+    units (radius_mpc, time_gyr, dx_mpc, ...)."""
     with open(file) as stream:
         rows = list(csv.DictReader(stream))
-    return {key: np.array([float(row[key]) for row in rows]) for key in rows[0]} if rows else {}
+    return ({UNNAMED_UNITS.get(key, key): np.array([float(row[key]) for row in rows])
+             for key in rows[0]} if rows else {})
 
 
 def rebinned(radial, factor):
     """radial.csv's shells merged factor at a time: 1 + xi is a count over the uniform
     expectation, which grows as the shell volume, so the merged value is the volume-weighted
     mean."""
-    count = len(radial["radius"]) // factor * factor
-    radius = radial["radius"][:count].reshape(-1, factor)
+    count = len(radial["radius_mpc"]) // factor * factor
+    radius = radial["radius_mpc"][:count].reshape(-1, factor)
     volume = radius ** 2
     correlation = radial["correlation"][:count].reshape(-1, factor)
     return radius.mean(axis=1), (correlation * volume).sum(axis=1) / volume.sum(axis=1)
@@ -368,14 +385,18 @@ def rebinned(radial, factor):
 
 def clump_frame(snapshot_file):
     """Every particle in the clump's frame: offsets from its centre of mass (minimum image),
-    velocities relative to its mean velocity, and the snapshot's gas fields."""
+    velocities relative to its mean velocity, and the snapshot's gas fields, in Mpc, Msun and
+    km/s."""
     import h5py
     with h5py.File(snapshot_file) as snapshot:
+        length, mass, velocity = snapshot_units(snapshot)
         gas = snapshot["PartType0"]
-        data = {name: gas[name][:] for name in ("Phase", "Coordinates", "Velocities", "Masses",
-                                                 "Density", "SmoothingLength",
-                                                 "TemperatureChange")}
-        box = np.resize(np.atleast_1d(snapshot["Header"].attrs["BoxSize"]), 3)
+        scales = {"Coordinates": length, "Velocities": velocity, "Masses": mass,
+                  "Density": mass / length ** 3, "SmoothingLength": length}
+        data = {name: gas[name][:] * scales.get(name, 1) for name in
+                ("Phase", "Coordinates", "Velocities", "Masses", "Density", "SmoothingLength",
+                 "TemperatureChange")}
+        box = np.resize(np.atleast_1d(snapshot["Header"].attrs["BoxSize"]), 3) * length
     clump = data["Phase"] == 1.0
     offsets = data["Coordinates"] - data["Coordinates"][clump][0]
     offsets -= box * np.round(offsets / box)

@@ -1,49 +1,79 @@
 #include "remora/progress.hpp"
 
 #include <algorithm>
-#include <cstdio>
 
 namespace remora {
 
-namespace {
-constexpr double quiet_start_s = 3.0; // runs shorter than this print nothing
-constexpr double interval_s = 2.0;
-} // namespace
-
-ProgressReporter::ProgressReporter(bool enabled, std::optional<double> t_end,
-                                   std::optional<long> max_steps, double time_scale,
-                                   const char* time_unit)
-    : enabled_(enabled), t_end_(t_end), max_steps_(max_steps), time_scale_(time_scale),
-      time_unit_(time_unit) {}
+ProgressReporter::ProgressReporter(ProgressSettings settings) : settings_(std::move(settings)) {}
 
 double ProgressReporter::fraction_done(long step, double time) const {
     double fraction = 0.0;
-    if (t_end_) fraction = std::max(fraction, time / *t_end_);
-    if (max_steps_) fraction = std::max(fraction, static_cast<double>(step) / *max_steps_);
+    if (settings_.t_end) fraction = std::max(fraction, time / *settings_.t_end);
+    if (settings_.max_steps)
+        fraction = std::max(fraction, static_cast<double>(step) / *settings_.max_steps);
     return std::clamp(fraction, 0.0, 1.0);
 }
 
-void ProgressReporter::update(long step, double time, double dt) {
-    if (!enabled_) return;
+double ProgressReporter::elapsed() const {
+    return std::chrono::duration<double>(Clock::now() - start_).count();
+}
+
+bool ProgressReporter::due() {
+    if (!settings_.enabled) return false;
     const auto now = Clock::now();
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    if (elapsed < quiet_start_s ||
-        std::chrono::duration<double>(now - last_print_).count() < interval_s)
-        return;
+    if (std::chrono::duration<double>(now - start_).count() < settings_.quiet_start_s ||
+        (printed_ &&
+         std::chrono::duration<double>(now - last_print_).count() < settings_.interval_s))
+        return false;
     last_print_ = now;
     printed_ = true;
+    return true;
+}
+
+std::string ProgressReporter::step_text(long step) const {
+    std::string text = settings_.label.empty() ? "step " : settings_.label + " step ";
+    text += std::to_string(step);
+    if (settings_.max_steps && !settings_.t_end) text += "/" + std::to_string(*settings_.max_steps);
+    return text;
+}
+
+void ProgressReporter::update(long step, double time, double dt) {
+    if (!due()) return;
+    const double seconds = elapsed();
     const double fraction = fraction_done(step, time);
-    const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
-    std::fprintf(stderr, "step %ld  t = %.6g%s  dt = %.3g%s  %.0f%%  elapsed %.0f s  ETA %.0f s\n",
-                 step, time * time_scale_, time_unit_, dt * time_scale_, time_unit_,
-                 100.0 * fraction, elapsed, eta);
+    const double eta = fraction > 0.0 ? seconds * (1.0 - fraction) / fraction : 0.0;
+    const char* unit = settings_.time_unit.c_str();
+    std::fprintf(settings_.stream,
+                 "%s  t = %.6g%s  dt = %.3g%s  %.0f%%  elapsed %.0f s  ETA %.0f s\n",
+                 step_text(step).c_str(), time * settings_.time_scale, unit,
+                 dt * settings_.time_scale, unit, 100.0 * fraction, seconds, eta);
+}
+
+void ProgressReporter::update(long step, const std::string& state) {
+    if (!due()) return;
+    const double seconds = elapsed();
+    // The bound on the steps is an upper bound on the time: the work may end on its tolerance
+    // at any step before it.
+    const double fraction = fraction_done(step, 0.0);
+    std::fprintf(settings_.stream, "%s  %s  elapsed %.0f s", step_text(step).c_str(), state.c_str(),
+                 seconds);
+    if (fraction > 0.0)
+        std::fprintf(settings_.stream, ", at most %.0f s more",
+                     seconds * (1.0 - fraction) / fraction);
+    std::fputc('\n', settings_.stream);
 }
 
 void ProgressReporter::finish(long step, double time) {
-    if (!enabled_ || !printed_) return;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    std::fprintf(stderr, "done: %ld steps to t = %.6g%s in %.1f s\n", step, time * time_scale_,
-                 time_unit_, elapsed);
+    if (!settings_.enabled || !printed_) return;
+    std::fprintf(settings_.stream, "%sdone: %ld steps to t = %.6g%s in %.1f s\n",
+                 settings_.label.empty() ? "" : (settings_.label + " ").c_str(), step,
+                 time * settings_.time_scale, settings_.time_unit.c_str(), elapsed());
+}
+
+void ProgressReporter::finish(long step) {
+    if (!settings_.enabled || !printed_) return;
+    std::fprintf(settings_.stream, "%sdone: %ld steps in %.1f s\n",
+                 settings_.label.empty() ? "" : (settings_.label + " ").c_str(), step, elapsed());
 }
 
 } // namespace remora

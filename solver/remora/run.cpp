@@ -4,10 +4,12 @@
 #include "remora/health.hpp"
 #include "remora/ic/initial_conditions.hpp"
 #include "remora/io/output_directory.hpp"
+#include "remora/io/output_units.hpp"
 #include "remora/io/series.hpp"
 #include "remora/io/snapshot.hpp"
 #include "remora/measure/drag_measurements.hpp"
 #include "remora/measure/shock_tube_errors.hpp"
+#include "remora/memory_estimate.hpp"
 #include "remora/progress.hpp"
 #include "remora/simulation.hpp"
 #include "remora/spec/schema.hpp"
@@ -112,7 +114,8 @@ nlohmann::json conservation_record(const ConservedTotals& initial, const Conserv
 SnapshotFields extra_snapshot_fields(const Scene& scene, const Particles& particles,
                                      std::vector<double>& temperature_change) {
     SnapshotFields fields;
-    if (particles.has(Field::phase)) fields.emplace_back("Phase", &particles[Field::phase]);
+    if (particles.has(Field::phase))
+        fields.emplace_back("Phase", &particles[Field::phase], SnapshotStorage::int32);
     if (!particles.has(Field::initial_internal_energy)) return fields;
     fields.emplace_back("InitialInternalEnergy", &particles[Field::initial_internal_energy]);
     const double mu =
@@ -142,6 +145,15 @@ void integrate(Simulation& simulation, const StepCallback& after_step) {
 
 nlohmann::json run_scene(const Scene& user_scene, const RunOptions& options) {
     const auto wall_start = std::chrono::steady_clock::now();
+    // Before anything is allocated or written (issue 18, defect 10): a scene too large for the
+    // memory available is refused now, not killed by the kernel or std::bad_alloc later.
+    const MemoryEstimate memory = estimate_memory(user_scene);
+    const MemoryLimit limit = memory_limit(options.memory_limit);
+    require_memory(user_scene, memory, limit);
+    if (!options.quiet)
+        std::fprintf(stderr, "memory: an estimated %s of %s available (%s)\n",
+                     describe(memory).c_str(), format_bytes(limit.bytes).c_str(),
+                     limit.source.c_str());
     OutputDirectory directory(options.out, options.overwrite);
     const nlohmann::json resolved = user_scene;
     write_json(directory.path() / "resolved.json", resolved);
@@ -150,9 +162,13 @@ nlohmann::json run_scene(const Scene& user_scene, const RunOptions& options) {
     const UnitSystem snapshot_units = units::snapshot_units(scene.units);
 
     nlohmann::json initial_conditions_report;
-    Simulation simulation(scene, assemble_initial_conditions(scene, &initial_conditions_report));
-    if (!options.quiet && !initial_conditions_report.is_null())
-        std::fprintf(stderr, "initial conditions: %s\n", initial_conditions_report.dump().c_str());
+    Simulation simulation(
+        scene, assemble_initial_conditions(scene, &initial_conditions_report, !options.quiet));
+    if (!options.quiet && !initial_conditions_report.is_null()) {
+        nlohmann::json shown = {{"initial_conditions", initial_conditions_report}};
+        express_in_output_units(shown, OutputUnits(scene.units));
+        std::fprintf(stderr, "initial conditions: %s\n", shown.dump().c_str());
+    }
     std::vector<std::string> snapshot_files;
     std::vector<double> temperature_change;
     auto write_snapshot_now = [&] {
@@ -165,13 +181,19 @@ nlohmann::json run_scene(const Scene& user_scene, const RunOptions& options) {
     };
     if (SnapshotSchedule(scene.output.snapshot_times).includes_start()) write_snapshot_now();
 
-    SeriesWriter series(directory.path() / "series.csv");
+    const OutputUnits output_units(scene.units);
+    SeriesWriter series(directory.path() / "series.csv", output_units);
     measure::DragMeasurements drag(scene, simulation, directory.path());
     const ConservedTotals initial = conserved_totals(simulation.particles());
     series.write(0, 0.0, 0.0, initial);
     const bool astro = scene.units == UnitSystemName::astro;
-    ProgressReporter progress(!options.quiet, scene.integrator.t_end, scene.integrator.max_steps,
-                              astro ? units::internal_time_gyr : 1.0, astro ? " Gyr" : "");
+    ProgressSettings progress_settings;
+    progress_settings.enabled = !options.quiet;
+    progress_settings.t_end = scene.integrator.t_end;
+    progress_settings.max_steps = scene.integrator.max_steps;
+    progress_settings.time_scale = astro ? units::internal_time_gyr : 1.0;
+    progress_settings.time_unit = astro ? " Gyr" : "";
+    ProgressReporter progress(progress_settings);
     double last_snapshot_time = 0.0;
     integrate(simulation, [&](const Simulation&, double dt, bool at_output_time) {
         series.write(simulation.steps(), simulation.time(), dt,
@@ -219,6 +241,7 @@ nlohmann::json run_scene(const Scene& user_scene, const RunOptions& options) {
     }
     if (drag.active())
         result["drag"] = drag.finish(initial_conditions_report.value("medium_density", 0.0));
+    express_in_output_units(result, output_units);
     require_valid(result, "result", "result record");
     write_json(directory.path() / "result.json", result);
     directory.commit();

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 
 namespace remora {
 
@@ -15,6 +16,8 @@ struct RunOptions {
     std::filesystem::path out;
     bool quiet = false;
     bool overwrite = false;
+    // The most the run may take, in bytes (--memory-limit), beside the memory available.
+    std::optional<double> memory_limit;
 };
 
 // Called after every step; at_output_time is true when the step landed on a snapshot time.
@@ -25,7 +28,9 @@ using StepCallback = std::function<void(const Simulation&, double dt, bool at_ou
 void integrate(Simulation& simulation, const StepCallback& after_step = {});
 
 // Runs the scene to its end and returns the result record. Throws SpecError for bad input
-// and NumericalError for numerical trouble; in both cases nothing appears at options.out.
+// (a scene whose estimated memory exceeds the memory available among it, before anything is
+// allocated) and NumericalError for numerical trouble; in both cases nothing appears at
+// options.out.
 nlohmann::json run_scene(const Scene& scene, const RunOptions& options);
 
 } // namespace remora

@@ -1,6 +1,9 @@
 #include "remora/units.hpp"
 
+#include <cstdio>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace remora::units {
 
@@ -10,6 +13,7 @@ namespace {
 constexpr double mass_factor = 1.0 / internal_mass_msun; // Msun -> 1e10 Msun
 constexpr double time_factor = 1.0 / internal_time_gyr;  // Gyr -> Mpc / (km/s)
 constexpr double speed_squared_cgs = centimetres_per_km * centimetres_per_km;
+constexpr double kpc_per_mpc = 1e3;
 
 void scale_times(Scene& scene, double factor) {
     auto& integrator = scene.integrator;
@@ -57,6 +61,26 @@ UnitSystem snapshot_units(UnitSystemName system) {
     cgs.mass_cgs = internal_mass_msun * grams_per_msun;
     cgs.time_cgs = internal_time_s;
     return cgs;
+}
+
+SnapshotScaling snapshot_scaling(const UnitSystem& data) {
+    if (data.length_cgs == 1 && data.mass_cgs == 1 && data.time_cgs == 1) return {data};
+    UnitSystem file = data;
+    file.length_cgs = centimetres_per_mpc / kpc_per_mpc;
+    file.mass_cgs = internal_mass_msun * grams_per_msun;
+    file.time_cgs = file.length_cgs / centimetres_per_km;
+    const double velocity_cgs = data.length_cgs / data.time_cgs;
+    if (data.mass_cgs != file.mass_cgs || velocity_cgs != centimetres_per_km) {
+        char given[96];
+        std::snprintf(given, sizeof given, "%.17g g and %.17g cm/s", data.mass_cgs, velocity_cgs);
+        throw std::invalid_argument(
+            std::string("a snapshot's mass and velocity units must be 1e10 Msun and km/s, not ") +
+            given);
+    }
+    // The data's length unit in Mpc times kpc per Mpc, exactly 1000 for the solver's Mpc, for
+    // which data.length_cgs / file.length_cgs rounds to 999.9999999999999.
+    const double length = data.length_cgs / centimetres_per_mpc * kpc_per_mpc;
+    return {file, length, length, 1.0 / (length * length * length)};
 }
 
 Scene to_internal_units(const Scene& scene) {

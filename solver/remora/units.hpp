@@ -5,7 +5,8 @@
 //            in K, with h100 = 1 throughout as in the study.
 // Internally an astro scene runs in Mpc, 1e10 Msun and km/s, so that the time unit is
 // 1 Mpc / (km/s) = 977.8 Gyr and G = 43.0. to_internal_units() converts a scene once, after
-// its resolved spec (in the user's units) has been written.
+// its resolved spec (in the user's units) has been written. Snapshots and exports of astro
+// scenes are in GADGET's default system, kpc, 1e10 Msun and km/s (snapshot_scaling).
 #include "remora/io/units.hpp"
 #include "remora/spec/scene.hpp"
 
@@ -37,8 +38,27 @@ double internal_energy_from_temperature(double temperature, double mean_molecula
 double temperature_from_internal_energy(double internal_energy, double mean_molecular_weight,
                                         double gamma);
 
-// cgs factors for the snapshots' Units group.
+// The cgs value of each of the solver's units for `system` (every one 1 for "code"): what the
+// numbers handed to write_snapshot are in, and what read_initial_conditions converts a file into.
 UnitSystem snapshot_units(UnitSystemName system);
+
+// How write_snapshot stores numbers given in `data` units. Dimensionless data (length, mass and
+// time units 1) are stored as they are. Dimensional data are stored in GADGET's default unit
+// system: kpc, 1e10 Msun and km/s, so times in kpc / (km/s), specific energies in (km/s)^2 and
+// densities in 1e10 Msun / kpc^3. GADGET readers told no units (yt's GADGET front end, GADGET
+// itself) assume that system, and the Units group states it for readers that look. The data's
+// masses and velocities must already be in 1e10 Msun and km/s, as the solver's astro units are:
+// only lengths change, and with them times and densities, so that the extra fields (specific
+// energies, temperatures, labels) are stored as given.
+struct SnapshotScaling {
+    UnitSystem file; // the units of the file's numbers, which its Units group states
+    // File number per data number.
+    double length = 1.0;
+    double time = 1.0;
+    double density = 1.0;
+};
+// Throws std::invalid_argument for dimensional data in other mass or velocity units.
+SnapshotScaling snapshot_scaling(const UnitSystem& data);
 
 // The scene with every dimensional field in internal units. Identity for "code".
 Scene to_internal_units(const Scene& scene);

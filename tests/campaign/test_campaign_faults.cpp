@@ -175,7 +175,8 @@ TEST_F(CampaignFaults, RetriedJobWhoseResultWasRejectedRunsAfresh) {
 TEST_F(CampaignFaults, JobBeyondTheMemoryLimitIsRecordedAsOutOfMemory) {
     // The stand-in notes the limit it runs under (KiB); the real solver it execs inherits it.
     write_wrapper("[ \"$1\" = run ] && ulimit -v >> '" + (directory / "limits").string() + "'\n");
-    // The second particle mass makes a lattice of 5e9 particles, far beyond 256 MiB.
+    // The second particle mass makes a lattice of 5e9 particles, far beyond 256 MiB: the solver
+    // refuses it from its memory estimate under the RLIMIT_AS the limit sets (issue 18).
     const fs::path spec = write_spec({{"memory_limit_mb", 256},
                                       {"axes",
                                        {{{"name", "mass"},
@@ -186,9 +187,11 @@ TEST_F(CampaignFaults, JobBeyondTheMemoryLimitIsRecordedAsOutOfMemory) {
     expect_sound(2, 1);
     EXPECT_EQ(jobs_with_status("failed"), "1");
     const std::string error = error_of("failed");
-    EXPECT_NE(error.find("solver exited with code 1 (memory_limit_mb 256): error: out of memory"),
+    EXPECT_NE(error.find("solver exited with code 2 (memory_limit_mb 256): error: "),
               std::string::npos)
         << error;
+    EXPECT_NE(error.find("scene.json needs an estimated "), std::string::npos) << error;
+    EXPECT_NE(error.find("is available (RLIMIT_AS of 256 MiB"), std::string::npos) << error;
     std::ifstream limits(directory / "limits");
     for (std::string limit; std::getline(limits, limit);)
         EXPECT_EQ(limit, std::to_string(256 * 1024));

@@ -1,3 +1,4 @@
+#include "remora/io/output_units.hpp"
 #include "remora_campaign/canonical.hpp"
 #include "remora_campaign/store.hpp"
 
@@ -7,6 +8,7 @@
 #include <csignal>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -107,8 +109,8 @@ protected:
 TEST_F(StoreTest, CreatesSchemaInWalModeWithUserVersion) {
     Store store = Store::open(database);
     EXPECT_TRUE(fs::exists(database));
-    EXPECT_EQ(Store::schema_version(), 2);
-    EXPECT_EQ(store.query("PRAGMA user_version").at(0, "user_version"), 2);
+    EXPECT_EQ(Store::schema_version(), 3);
+    EXPECT_EQ(store.query("PRAGMA user_version").at(0, "user_version"), 3);
     EXPECT_EQ(store.query("PRAGMA journal_mode").at(0, "journal_mode"), "wal");
     EXPECT_EQ(store.query("PRAGMA foreign_keys").at(0, "foreign_keys"), 1);
     for (const char* table : {"campaigns", "jobs", "campaign_jobs", "results", "series"})
@@ -120,7 +122,7 @@ TEST_F(StoreTest, ReopeningKeepsDataAndVersion) {
     store_with_jobs();
     Store store = Store::open(database);
     EXPECT_EQ(store.count("jobs"), 3);
-    EXPECT_EQ(store.query("PRAGMA user_version").at(0, "user_version"), 2);
+    EXPECT_EQ(store.query("PRAGMA user_version").at(0, "user_version"), 3);
     EXPECT_EQ(store.integrity_check(), "ok");
 }
 
@@ -190,6 +192,85 @@ TEST_F(StoreTest, IngestFillsResultColumnsAndSeries) {
     EXPECT_EQ(store.count("results"), 1);
     EXPECT_EQ(store.count("series"), clump_rows());
     EXPECT_EQ(store.integrity_check(), "ok");
+}
+
+// The database says what unit each measured column holds, and its astro views give every
+// run in astro units with the unit in the column's name: a run of the current solver as it
+// wrote it (clump.csv's time_gyr, forcing_fx_dyn), one from before issue 18 (bare names,
+// internal units: its time and force are converted, by the factors output_units.cpp uses).
+TEST_F(StoreTest, AstroViewsGiveEveryRunInAstroUnitsAndEachColumnIsDocumented) {
+    Store store = Store::open(database);
+    store.add_campaign("drag", R"({"name":"drag"})");
+    JobRow legacy = job("legacy"), current = job("current");
+    legacy.scene_json = current.scene_json = R"({"units":"astro"})";
+    store.add_jobs("drag", {legacy, current});
+    store.mark_running("legacy", "host1", 1.7e9);
+    store.ingest("legacy", run, m1_version);
+
+    // The same run as the current solver writes it: units named in clump.csv and result.json.
+    const remora::OutputUnits astro(remora::UnitSystemName::astro);
+    const double to_gyr = astro.factor(remora::Quantity::time);
+    const double to_dyn = astro.factor(remora::Quantity::force);
+    std::istringstream legacy_rows(read_text(run / "clump.csv"));
+    std::string line,
+        converted = "time_gyr,x_mpc,y_mpc,z_mpc,relative_vx_km_s,relative_vy_km_s,relative_vz_km_s,"
+                    "speed_km_s,forcing_fx_dyn,forcing_fy_dyn,forcing_fz_dyn,mean_h_clump_mpc,"
+                    "mean_h_hot_mpc,remoras\n";
+    std::getline(legacy_rows, line);
+    while (std::getline(legacy_rows, line)) {
+        const auto comma = line.find(',');
+        std::ostringstream time;
+        time.precision(17);
+        time << std::stod(line.substr(0, comma)) * to_gyr;
+        converted += time.str() + line.substr(comma) + "\n";
+    }
+    write_text(run / "clump.csv", converted);
+    nlohmann::json record = nlohmann::json::parse(read_text(run / "result.json"));
+    record["units"] = {{"/time", "Gyr"}};
+    write_text(run / "result.json", record.dump());
+    store.mark_running("current", "host1", 1.7e9);
+    store.ingest("current", run, m1_version);
+
+    const auto times =
+        store.query("SELECT job_id, time_gyr, forcing_fx_dyn FROM series_astro WHERE sample = 1 "
+                    "ORDER BY job_id");
+    ASSERT_EQ(times.rows.size(), 2u);
+    const double legacy_time = times.at(1, "time_gyr").get<double>();
+    EXPECT_NEAR(times.at(0, "time_gyr").get<double>() / legacy_time, 1.0, 1e-15);
+    EXPECT_NEAR(legacy_time, 4.00862259984e-06 * to_gyr, 1e-12 * legacy_time);
+    const auto raw = store.query("SELECT time FROM series WHERE job_id = 'legacy' AND sample = 1");
+    EXPECT_DOUBLE_EQ(raw.at(0, "time").get<double>() * to_gyr, legacy_time);
+    // The view's factors are the solver's (m1 is free: its forcing is zero, so read the SQL).
+    const std::string view = store
+                                 .query("SELECT sql FROM sqlite_master WHERE name = "
+                                        "'series_astro'")
+                                 .at(0, "sql")
+                                 .get<std::string>();
+    auto factor_after = [&](const std::string& product) {
+        const auto at = view.find(product);
+        EXPECT_NE(at, std::string::npos) << product << " not in " << view;
+        return at == std::string::npos ? 0.0 : std::stod(view.substr(at + product.size()));
+    };
+    EXPECT_NEAR(factor_after("s.time * ") / to_gyr, 1.0, 1e-15);
+    EXPECT_NEAR(factor_after("s.forcing_fx * ") / to_dyn, 1.0, 1e-15);
+    const auto radii = store.query("SELECT r_eff_mpc FROM results_astro ORDER BY job_id");
+    ASSERT_EQ(radii.rows.size(), 2u);
+    EXPECT_DOUBLE_EQ(radii.at(0, "r_eff_mpc").get<double>(), 0.09713028582752266);
+
+    // Every measured column of results and series has its unit and meaning documented.
+    for (const char* table : {"results", "series"}) {
+        const auto columns = store.query(std::string("PRAGMA table_info(") + table + ")");
+        for (std::size_t row = 0; row < columns.rows.size(); ++row) {
+            const std::string name = columns.at(row, "name").get<std::string>();
+            if (name == "job_id" || name == "solver_version" || name == "result_json" ||
+                name == "manifest" || name == "damage")
+                continue;
+            const auto documented =
+                store.query("SELECT astro_unit FROM column_units WHERE table_name = '" +
+                            std::string(table) + "' AND column_name = '" + name + "'");
+            EXPECT_EQ(documented.rows.size(), 1u) << table << "." << name;
+        }
+    }
 }
 
 TEST_F(StoreTest, IngestAcceptsAMatchingChecksum) {

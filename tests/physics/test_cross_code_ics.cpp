@@ -1,7 +1,7 @@
 // The same scene in two codes (issue 9): `solver ic export` writes a scene's assembled initial
 // conditions, and a drag scene takes its medium and its clump from such files. A scene built
-// from its own export must run identically; a clump from elsewhere is placed, moved and heated
-// as the scene says.
+// from its own export must run as the scene does (to round-off: the file is in kpc, the solver
+// in Mpc); a clump from elsewhere is placed, moved and heated as the scene says.
 #include "remora/ic/export_initial_conditions.hpp"
 #include "remora/ic/initial_conditions.hpp"
 #include "remora/measure/clump_tracker.hpp"
@@ -13,9 +13,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <unistd.h>
+#include <unordered_map>
 
 namespace remora {
 namespace {
@@ -29,12 +32,28 @@ fs::path scratch_file(const char* name) {
            (std::string("remora_") + name + "_" + std::to_string(getpid()) + ".hdf5");
 }
 
-Simulation start(const Scene& user_scene) {
-    const Scene scene = units::to_internal_units(user_scene);
-    return Simulation(scene, assemble_initial_conditions(scene));
+// The largest difference of a field between a and b, particle by particle (by id: the solver
+// keeps particles in cell order, which a position an ulp away may change), relative to each
+// value or, with by_largest, to the field's largest magnitude (a velocity component near zero
+// has no relative precision of its own).
+double largest_relative_difference(const Particles& a, const Particles& b, Field field,
+                                   bool by_largest = false) {
+    std::unordered_map<std::uint64_t, std::size_t> index_in_b;
+    for (std::size_t j = 0; j < b.size(); ++j)
+        index_in_b.emplace(b.ids()[j], j);
+    double largest_value = 0.0;
+    for (const double value : a[field])
+        largest_value = std::max(largest_value, std::abs(value));
+    double largest = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const double x = a[field][i], y = b[field][index_in_b.at(a.ids()[i])];
+        const double scale = by_largest ? largest_value : std::max(std::abs(x), std::abs(y));
+        if (scale > 0.0) largest = std::max(largest, std::abs(x - y) / scale);
+    }
+    return largest;
 }
 
-TEST(CrossCodeInitialConditions, ASceneFromItsOwnExportRunsIdentically) {
+TEST(CrossCodeInitialConditions, ASceneFromItsOwnExportRunsTheSame) {
     const Scene original = user_drag_scene();
     // Two files, as from two codes: each part is read from its own (both hold both phases).
     const fs::path medium_file = scratch_file("export_medium");
@@ -46,27 +65,47 @@ TEST(CrossCodeInitialConditions, ASceneFromItsOwnExportRunsIdentically) {
     drag.medium.file = medium_file;
     drag.clump.file = clump_file;
 
-    Simulation a = start(original);
-    Simulation b = start(from_files);
+    const Scene scene = units::to_internal_units(original);
+    const Scene scene_from_files = units::to_internal_units(from_files);
+    Particles assembled = assemble_initial_conditions(scene);
+    Particles read_back = assemble_initial_conditions(scene_from_files);
     fs::remove(medium_file);
     fs::remove(clump_file);
-    ASSERT_EQ(a.particles().size(), written);
-    ASSERT_EQ(b.particles().size(), written);
+    ASSERT_EQ(assembled.size(), written);
+    ASSERT_EQ(read_back.size(), written);
+    ASSERT_EQ(assembled.ids(), read_back.ids());
+    // The file is in kpc, the solver in Mpc: x * 1000 * 0.001 is x to within an ulp (2.2e-16
+    // relative at most; the bound is 2 ulp), and velocities, masses and energies are not
+    // converted at all.
+    for (const Field field : {Field::position_x, Field::position_y, Field::position_z})
+        EXPECT_LE(largest_relative_difference(assembled, read_back, field), 4e-16)
+            << field_name(field);
+    for (const Field field : {Field::velocity_x, Field::velocity_y, Field::velocity_z, Field::mass,
+                              Field::internal_energy, Field::phase})
+        EXPECT_EQ(assembled[field], read_back[field]) << field_name(field);
+
+    Simulation a(scene, std::move(assembled));
+    Simulation b(scene_from_files, std::move(read_back));
+    // Both take a's steps; b's own may differ in its last bits.
     for (int step = 0; step < 10; ++step) {
         const double dt = a.next_timestep().dt;
-        ASSERT_EQ(b.next_timestep().dt, dt) << "step " << step;
+        EXPECT_NEAR(b.next_timestep().dt, dt, 1e-12 * dt) << "step " << step;
         a.step(dt);
         b.step(dt);
     }
-    // Bit for bit: the file holds the very values the scene assembled and solved.
+    // Ten steps amplify those ulps but little. Measured (GCC 12, Release, any thread count):
+    // at most 1.2e-14 relative to each value (internal energy; positions 2.3e-15, densities
+    // 8.2e-15, smoothing lengths 2.4e-15), and for velocities, whose components near zero have
+    // no relative precision of their own, 3.7e-15 of the largest component. The tolerances
+    // are those maxima with a margin of about 10.
     const Particles& pa = a.particles();
     const Particles& pb = b.particles();
-    ASSERT_EQ(pa.ids(), pb.ids());
-    for (const Field field :
-         {Field::position_x, Field::position_y, Field::position_z, Field::velocity_x,
-          Field::velocity_y, Field::velocity_z, Field::internal_energy, Field::density,
-          Field::smoothing_length, Field::phase})
-        EXPECT_EQ(pa[field], pb[field]) << field_name(field);
+    EXPECT_EQ(largest_relative_difference(pa, pb, Field::phase), 0.0);
+    for (const Field field : {Field::position_x, Field::position_y, Field::position_z,
+                              Field::internal_energy, Field::density, Field::smoothing_length})
+        EXPECT_LE(largest_relative_difference(pa, pb, field), 1e-13) << field_name(field);
+    for (const Field field : {Field::velocity_x, Field::velocity_y, Field::velocity_z})
+        EXPECT_LE(largest_relative_difference(pa, pb, field, true), 4e-14) << field_name(field);
 }
 
 TEST(CrossCodeInitialConditions, AClumpFromElsewhereIsPlacedMovedAndHeatedAsTheSceneSays) {

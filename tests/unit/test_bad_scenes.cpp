@@ -1,15 +1,20 @@
 // The solver binary on bad input: exit code 2, a message naming the file, the field and the
 // reason, and no output directory (neither --out nor a .NAME.partial-* sibling) left behind.
+#include "support/sanitizer.hpp"
 #include "support/solver_process.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -40,6 +45,7 @@ using remora::testing::entry_names;
 using remora::testing::missing_phrases;
 using remora::testing::partial_siblings;
 using remora::testing::run_solver;
+using remora::testing::sanitized_build;
 using remora::testing::SolverOutcome;
 
 std::string read_text(const fs::path& file) {
@@ -159,6 +165,84 @@ TEST_F(SolverCommandLine, OverwriteRefusesAFileAndTheWorkingDirectory) {
     EXPECT_NE(outcome.error_output.find("is the working directory"), std::string::npos)
         << outcome.error_output;
     EXPECT_EQ(partial_siblings(scratch), std::vector<std::string>{}) << "left in " << scratch;
+}
+
+// Lowers this process's soft RLIMIT_AS, which the solvers it starts inherit, while it lives: a
+// solver that allocated instead of refusing then fails at once instead of taking the machine's
+// memory. None under AddressSanitizer, whose shadow memory needs terabytes of address space.
+class AddressSpaceCap {
+public:
+    explicit AddressSpaceCap(rlim_t bytes) {
+        if (sanitized_build || getrlimit(RLIMIT_AS, &saved_) != 0) return;
+        rlimit capped = saved_;
+        capped.rlim_cur = std::min<rlim_t>(bytes, saved_.rlim_max);
+        active_ = setrlimit(RLIMIT_AS, &capped) == 0;
+    }
+    ~AddressSpaceCap() {
+        if (active_) setrlimit(RLIMIT_AS, &saved_);
+    }
+    AddressSpaceCap(const AddressSpaceCap&) = delete;
+    AddressSpaceCap& operator=(const AddressSpaceCap&) = delete;
+
+private:
+    rlimit saved_{};
+    bool active_ = false;
+};
+
+// Issue 18, defect 10: a drag scene of 2e8 particles allocated until the kernel killed it
+// (exit 137, no message), and a region scene of 1.5e13 took 44 s and 12.6 GB to fail with
+// std::bad_alloc. Each is refused from its estimate before anything is allocated or written,
+// exit 2, with the estimate and the limit that applied.
+TEST_F(SolverCommandLine, SceneBeyondTheMemoryIsRefusedBeforeAllocating) {
+    nlohmann::json drag = nlohmann::json::parse(
+        std::ifstream(fs::path(REMORA_SOURCE_DIR) / "tests/fixtures/small_drag_scene.json"));
+    drag["initial_conditions"]["medium"]["particles"] = 200000000;
+    nlohmann::json regions = nlohmann::json::parse(tiny_scene);
+    regions["initial_conditions"]["particle_mass"] = 0.25 * 0.25 * 0.25 / 1.5e13;
+    const AddressSpaceCap cap(rlim_t{4} << 30);
+    for (const auto& [name, document] :
+         {std::pair{"drag_2e8.json", drag}, std::pair{"regions_1.5e13.json", regions}}) {
+        const fs::path scene = scratch / name;
+        std::ofstream(scene) << document.dump(2);
+        const SolverOutcome outcome = run_solver({"run", scene.string(), "--out", out.string()});
+        EXPECT_EQ(outcome.exit_code, exit_bad_input) << outcome.error_output;
+        EXPECT_EQ(missing_phrases(outcome.error_output,
+                                  {scene.string() + " needs an estimated ", "particles ",
+                                   "neighbour list ", " is available ("}),
+                  std::vector<std::string>{})
+            << outcome.error_output;
+        if (!sanitized_build) {
+            EXPECT_NE(outcome.error_output.find("(RLIMIT_AS of 4 GiB"), std::string::npos)
+                << outcome.error_output;
+        }
+        EXPECT_FALSE(fs::exists(out));
+        EXPECT_EQ(partial_siblings(out), std::vector<std::string>{});
+    }
+}
+
+// --memory-limit SIZE caps the estimate a run (or an export) may have: the tiny scene's is
+// about 2 MiB, refused under 1M and run under 1G.
+TEST_F(SolverCommandLine, MemoryLimitRefusesBelowTheEstimateAndRunsAbove) {
+    const std::string scene = write_tiny_scene().string();
+    SolverOutcome outcome =
+        run_solver({"run", scene, "--out", out.string(), "--quiet", "--memory-limit", "1M"});
+    EXPECT_EQ(outcome.exit_code, exit_bad_input) << outcome.error_output;
+    EXPECT_EQ(missing_phrases(outcome.error_output, {scene + " needs an estimated ",
+                                                     "but 1 MiB is available (--memory-limit)"}),
+              std::vector<std::string>{})
+        << outcome.error_output;
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_EQ(partial_siblings(out), std::vector<std::string>{});
+    const fs::path file = scratch / "ics.hdf5";
+    outcome = run_solver({"ic", "export", scene, "--out", file.string(), "--memory-limit", "1M"});
+    EXPECT_EQ(outcome.exit_code, exit_bad_input) << outcome.error_output;
+    EXPECT_NE(outcome.error_output.find("(--memory-limit)"), std::string::npos)
+        << outcome.error_output;
+    EXPECT_FALSE(fs::exists(file));
+
+    outcome = run_solver({"run", scene, "--out", out.string(), "--quiet", "--memory-limit", "1G"});
+    EXPECT_EQ(outcome.exit_code, 0) << outcome.error_output;
+    EXPECT_TRUE(fs::is_regular_file(out / "result.json"));
 }
 
 class RejectsBadScene : public SolverCommandLine, public ::testing::WithParamInterface<BadScene> {};

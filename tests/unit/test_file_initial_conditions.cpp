@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -115,6 +116,51 @@ TEST(FileInitialConditions, ConvertsFromTheFilesUnitsAndTakesTemperatures) {
             << error.what();
     }
     std::filesystem::remove(file);
+}
+
+// remora's snapshots and exports were in Mpc, 1e10 Msun and km/s (Units group stating Mpc); they
+// are now in GADGET's kpc. Both read into the solver's units: the Mpc file exactly, the kpc file
+// to within one ulp per length (x * 1000 * 0.001 is not always x), all else exactly.
+TEST(FileInitialConditions, SnapshotsInMpcAndInKpcReadTheSame) {
+    const auto file = std::filesystem::temp_directory_path() / "remora_file_ic_mpc_kpc.hdf5";
+    const double mpc = units::centimetres_per_mpc;
+    const double kpc = mpc / 1e3;
+    const double mass = 1e10 * units::grams_per_msun;
+    const ForeignFile old_file{
+        {0.1 + 0.2, 1.7}, {0.3, 1.0 / 3.0},
+        {1.9999, 0.7},    {500.0, -250.0},
+        {0.17, 4.44045},  {2.1e4, 1.25e6},
+        "InternalEnergy", std::array{mpc, mass, mpc / units::centimetres_per_km}};
+    ForeignFile new_file = old_file;
+    for (auto* lengths : {&new_file.x, &new_file.y, &new_file.z})
+        for (double& value : *lengths)
+            value *= 1000;
+    new_file.units = std::array{kpc, mass, kpc / units::centimetres_per_km};
+    InitialConditionsReading reading;
+    reading.internal_units = units::snapshot_units(UnitSystemName::astro);
+    const Box box{{2.0, 2.0, 2.0}, true};
+    old_file.write(file);
+    const Particles from_mpc = read_initial_conditions(file, box, reading);
+    new_file.write(file);
+    const Particles from_kpc = read_initial_conditions(file, box, reading);
+    std::filesystem::remove(file);
+    ASSERT_EQ(from_mpc.size(), 2u);
+    ASSERT_EQ(from_kpc.size(), 2u);
+    const std::array<const std::vector<double>*, 3> lengths{&old_file.x, &old_file.y, &old_file.z};
+    const std::array axes{Field::position_x, Field::position_y, Field::position_z};
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+        EXPECT_EQ(from_mpc[axes[axis]], *lengths[axis]) << field_name(axes[axis]);
+        for (std::size_t i = 0; i < 2; ++i) {
+            const double x = (*lengths[axis])[i];
+            EXPECT_LE(std::abs(from_kpc[axes[axis]][i] - x), std::nextafter(x, 1e300) - x)
+                << field_name(axes[axis]) << " of particle " << i;
+        }
+    }
+    for (const auto* particles : {&from_mpc, &from_kpc}) {
+        EXPECT_EQ((*particles)[Field::velocity_x], old_file.vx);
+        EXPECT_EQ((*particles)[Field::mass], old_file.mass);
+        EXPECT_EQ((*particles)[Field::internal_energy], old_file.energy);
+    }
 }
 
 // Found by fuzz/ic_file_fuzzer: values were checked before the Units group scaled them, so a

@@ -52,7 +52,8 @@ ClumpSample clump_at(double time) {
 TEST(RemoraTracker, CountsTheRiderOnceItOutstaysTheCrossingTimeAndNeverTheStillGas) {
     const Box box{{20.0, 20.0, 20.0}, true};
     const RemoraRule main{2.0, 1.0}; // r = 0.2, dwell 2 r / V = 0.4
-    RemoraTracker tracker(2, remora::measure::remora_rules(main), 0.0, 1.0);
+    RemoraTracker tracker(2, remora::measure::remora_rules(main), 0.0,
+                          remora::OutputUnits(remora::UnitSystemName::code));
     const double dt = 0.01;
     long before_dwell = -1, after_dwell = -1;
     for (int step = 1; step <= 100; ++step) {

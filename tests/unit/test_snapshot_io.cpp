@@ -1,10 +1,12 @@
 #include "remora/io/hdf5_file.hpp"
 #include "remora/io/initial_conditions_file.hpp"
 #include "remora/io/snapshot.hpp"
+#include "remora/units.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -135,13 +137,26 @@ TEST_F(SnapshotIo, RoundTripIsExact) {
     EXPECT_FALSE(read.has(Field::density));
 }
 
+std::vector<double> read_dataset(hid_t file, const char* name) {
+    hdf5::DatasetHandle dataset(H5Dopen2(file, name, H5P_DEFAULT));
+    hdf5::DataspaceHandle space(H5Dget_space(dataset.get()));
+    std::vector<double> values(std::max<hssize_t>(H5Sget_simple_extent_npoints(space.get()), 0));
+    EXPECT_GE(
+        H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0)
+        << name;
+    return values;
+}
+
+// The solver's astro units (Mpc, 1e10 Msun, km/s) go to GADGET's defaults (kpc, 1e10 Msun,
+// km/s), which yt assumes for a GADGET file it is told no units of: lengths and times times
+// 1000 exactly, densities over 1e9, everything else as given.
 TEST_F(SnapshotIo, HeaderUnitsAndExtraFieldsAreWritten) {
     const Particles particles = sample_particles(10);
     const std::vector<double> pressure(10, 2.5);
     const std::string scene = "{\"scene\": \"" + std::string(200000, 'x') + "\"}";
     const Box box{{1.0, 2.0, 4.0}, true};
-    const UnitSystem units{3.0857e21, 1.989e43, 3.0857e16, 1.0, 1.0};
-    write_snapshot(directory / "snap.hdf5", particles, box, 1.25, units, scene,
+    const UnitSystem astro = units::snapshot_units(UnitSystemName::astro);
+    write_snapshot(directory / "snap.hdf5", particles, box, 1.25, astro, scene,
                    {{"Pressure", &pressure}});
     EXPECT_FALSE(fs::exists(directory / "snap.hdf5.tmp"));
 
@@ -150,7 +165,7 @@ TEST_F(SnapshotIo, HeaderUnitsAndExtraFieldsAreWritten) {
     using Doubles = std::vector<double>;
     using Counts = std::vector<std::uint32_t>;
     EXPECT_EQ(read_attribute<double>(id, "Header", "BoxSize", H5T_NATIVE_DOUBLE),
-              Doubles({1, 2, 4}));
+              Doubles({1000, 2000, 4000}));
     EXPECT_EQ(read_attribute<std::uint32_t>(id, "Header", "NumPart_ThisFile", H5T_NATIVE_UINT32),
               Counts({10, 0, 0, 0, 0, 0}));
     EXPECT_EQ(read_attribute<std::uint32_t>(id, "Header", "NumPart_Total", H5T_NATIVE_UINT32),
@@ -159,7 +174,7 @@ TEST_F(SnapshotIo, HeaderUnitsAndExtraFieldsAreWritten) {
         read_attribute<std::uint32_t>(id, "Header", "NumPart_Total_HighWord", H5T_NATIVE_UINT32),
         Counts(6, 0));
     EXPECT_EQ(read_attribute<double>(id, "Header", "MassTable", H5T_NATIVE_DOUBLE), Doubles(6, 0));
-    EXPECT_EQ(read_attribute<double>(id, "Header", "Time", H5T_NATIVE_DOUBLE), Doubles{1.25});
+    EXPECT_EQ(read_attribute<double>(id, "Header", "Time", H5T_NATIVE_DOUBLE), Doubles{1250});
     EXPECT_EQ(read_attribute<double>(id, "Header", "Redshift", H5T_NATIVE_DOUBLE), Doubles{0});
     for (const auto& [name, value] :
          {std::pair{"NumFilesPerSnapshot", 1}, {"Flag_Entropy_ICs", 0}, {"Dimension", 3}})
@@ -167,20 +182,126 @@ TEST_F(SnapshotIo, HeaderUnitsAndExtraFieldsAreWritten) {
             << name;
     EXPECT_EQ(read_string_attribute(id, "Header", "Code"), "remora");
     EXPECT_EQ(read_string_attribute(id, "Header", "RemoraScene"), scene);
-    for (const auto& [name, value] : {std::pair{"Unit length in cgs (U_L)", units.length_cgs},
-                                      {"Unit mass in cgs (U_M)", units.mass_cgs},
-                                      {"Unit time in cgs (U_t)", units.time_cgs},
-                                      {"Unit current in cgs (U_I)", units.current_cgs},
-                                      {"Unit temperature in cgs (U_T)", units.temperature_cgs}})
+    const double kpc = units::centimetres_per_mpc / 1000;
+    for (const auto& [name, value] : {std::pair{"Unit length in cgs (U_L)", kpc},
+                                      {"Unit mass in cgs (U_M)", 1e10 * units::grams_per_msun},
+                                      {"Unit time in cgs (U_t)", kpc / units::centimetres_per_km},
+                                      {"Unit current in cgs (U_I)", 1.0},
+                                      {"Unit temperature in cgs (U_T)", 1.0}})
         EXPECT_EQ(read_attribute<double>(id, "Units", name, H5T_NATIVE_DOUBLE), Doubles{value})
             << name;
 
-    hdf5::DatasetHandle dataset(H5Dopen2(id, "PartType0/Pressure", H5P_DEFAULT));
-    Doubles values(10);
-    ASSERT_GE(
-        H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
-    EXPECT_EQ(values, pressure);
-    EXPECT_GT(H5Lexists(id, "PartType0/Density", H5P_DEFAULT), 0);
+    const auto times = [](const std::vector<double>& values, double factor) {
+        Doubles product;
+        for (double value : values)
+            product.push_back(value * factor);
+        return product;
+    };
+    const Doubles coordinates = read_dataset(id, "PartType0/Coordinates");
+    const std::array axes{Field::position_x, Field::position_y, Field::position_z};
+    for (std::size_t i = 0; i < 10; ++i)
+        for (std::size_t axis = 0; axis < 3; ++axis)
+            EXPECT_EQ(coordinates[3 * i + axis], 1000 * particles[axes[axis]][i]);
+    EXPECT_EQ(read_dataset(id, "PartType0/SmoothingLength"),
+              times(particles[Field::smoothing_length], 1000));
+    EXPECT_EQ(read_dataset(id, "PartType0/Density"), times(particles[Field::density], 1e-9));
+    EXPECT_EQ(read_dataset(id, "PartType0/Masses"), particles[Field::mass]);
+    EXPECT_EQ(read_dataset(id, "PartType0/InternalEnergy"), particles[Field::internal_energy]);
+    EXPECT_EQ(read_dataset(id, "PartType0/Pressure"), pressure);
+}
+
+// Dimensionless snapshots (code units, the glass cache) keep their numbers and a Units group
+// of ones.
+TEST_F(SnapshotIo, CodeUnitsAreWrittenAsTheyAre) {
+    const Particles particles = sample_particles(10);
+    write_snapshot(directory / "snap.hdf5", particles, Box{{0.25, 0.25, 0.25}, true}, 0.5,
+                   units::snapshot_units(UnitSystemName::code), "{}");
+    hdf5::FileHandle file(H5Fopen((directory / "snap.hdf5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    const hid_t id = file.get();
+    EXPECT_EQ(read_attribute<double>(id, "Header", "BoxSize", H5T_NATIVE_DOUBLE),
+              std::vector<double>{0.25});
+    EXPECT_EQ(read_attribute<double>(id, "Header", "Time", H5T_NATIVE_DOUBLE),
+              std::vector<double>{0.5});
+    for (const char* name :
+         {"Unit length in cgs (U_L)", "Unit mass in cgs (U_M)", "Unit time in cgs (U_t)"})
+        EXPECT_EQ(read_attribute<double>(id, "Units", name, H5T_NATIVE_DOUBLE),
+                  std::vector<double>{1.0})
+            << name;
+    EXPECT_EQ(read_dataset(id, "PartType0/SmoothingLength"), particles[Field::smoothing_length]);
+    EXPECT_EQ(read_dataset(id, "PartType0/Density"), particles[Field::density]);
+}
+
+// Read back into the solver's astro units, a snapshot in kpc gives each length to within one
+// ulp (x * 1000 * 0.001 is not always x) and every other number exactly.
+TEST_F(SnapshotIo, AstroSnapshotsReadBackIntoTheSolversUnits) {
+    const Particles written = sample_particles(1000);
+    const UnitSystem astro = units::snapshot_units(UnitSystemName::astro);
+    write_snapshot(directory / "snap.hdf5", written, unit_box, 0.0, astro, "{}");
+    InitialConditionsReading reading;
+    reading.internal_units = astro;
+    const Particles read = read_initial_conditions(directory / "snap.hdf5", unit_box, reading);
+    ASSERT_EQ(read.size(), written.size());
+    for (Field field :
+         {Field::position_x, Field::position_y, Field::position_z, Field::smoothing_length})
+        for (std::size_t i = 0; i < read.size(); ++i)
+            EXPECT_LE(std::abs(read[field][i] - written[field][i]),
+                      std::nextafter(written[field][i], inf) - written[field][i])
+                << field_name(field) << " of particle " << i;
+    for (Field field : {Field::velocity_x, Field::velocity_y, Field::velocity_z, Field::mass,
+                        Field::internal_energy})
+        EXPECT_EQ(read[field], written[field]) << field_name(field);
+}
+
+// Only lengths are converted, so other mass or velocity units have no GADGET form.
+TEST_F(SnapshotIo, OtherDimensionalUnitsAreRefused) {
+    const UnitSystem gadget_in_round_numbers{3.0857e21, 1.989e43, 3.0857e16, 1.0, 1.0};
+    EXPECT_THROW(write_snapshot(directory / "snap.hdf5", sample_particles(3), unit_box, 0.0,
+                                gadget_in_round_numbers, "{}"),
+                 std::invalid_argument);
+    EXPECT_FALSE(fs::exists(directory / "snap.hdf5"));
+    EXPECT_FALSE(fs::exists(directory / "snap.hdf5.tmp"));
+}
+
+// Phase is a label: stored as int32, so that readers compare integers, and read back as the
+// solver's phase field; float64 Phase, as remora wrote it before, still reads.
+TEST_F(SnapshotIo, PhaseIsWrittenAsIntegers) {
+    const std::vector<double> phase = {0, 1, 1, 0, 1};
+    write_snapshot(directory / "snap.hdf5", sample_particles(5), unit_box, 0.0, UnitSystem{}, "{}",
+                   {{"Phase", &phase, SnapshotStorage::int32}});
+    {
+        hdf5::FileHandle file(
+            H5Fopen((directory / "snap.hdf5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+        hdf5::DatasetHandle dataset(H5Dopen2(file.get(), "PartType0/Phase", H5P_DEFAULT));
+        hdf5::TypeHandle type(H5Dget_type(dataset.get()));
+        EXPECT_EQ(H5Tget_class(type.get()), H5T_INTEGER);
+        EXPECT_EQ(H5Tget_size(type.get()), 4u);
+        EXPECT_EQ(H5Tget_sign(type.get()), H5T_SGN_2);
+    }
+    EXPECT_EQ(read_initial_conditions(directory / "snap.hdf5", unit_box)[Field::phase], phase);
+
+    for (hid_t file_type : {H5T_IEEE_F64LE, H5T_STD_I32LE, H5T_STD_U8LE}) {
+        GasTable gas = valid_gas(4);
+        gas["Phase"] = {{4}, {1, 0, 0, 1}, file_type};
+        write_gas(directory / "ic.hdf5", gas);
+        EXPECT_EQ(read_initial_conditions(directory / "ic.hdf5", unit_box)[Field::phase],
+                  (std::vector<double>{1, 0, 0, 1}));
+    }
+}
+
+TEST_F(SnapshotIo, IntegerFieldsRefuseValuesThatAreNotIntegers) {
+    for (double value : {0.5, nan, 3e9}) {
+        SCOPED_TRACE(value);
+        const std::vector<double> phase = {0, value, 1};
+        try {
+            write_snapshot(directory / "snap.hdf5", sample_particles(3), unit_box, 0.0,
+                           UnitSystem{}, "{}", {{"Phase", &phase, SnapshotStorage::int32}});
+            ADD_FAILURE() << "accepted " << value;
+        } catch (const std::runtime_error& error) {
+            EXPECT_NE(std::string(error.what()).find("Phase: value 1 is"), std::string::npos)
+                << error.what();
+        }
+        EXPECT_FALSE(fs::exists(directory / "snap.hdf5.tmp"));
+    }
 }
 
 TEST_F(SnapshotIo, FailedWriteLeavesNoTemporaryAndKeepsTheOldFile) {

@@ -1,6 +1,7 @@
 #include "remora/ic/clump.hpp"
 
 #include "remora/gravity/softening.hpp"
+#include "remora/progress.hpp"
 #include "remora/run.hpp"
 #include "remora/simulation.hpp"
 #include "remora/units.hpp"
@@ -16,24 +17,6 @@ namespace {
 // Velocities decay by e in this fraction of the relaxation time, so that the clump settles
 // into equilibrium well before the relaxation ends.
 constexpr double damping_time_fraction = 0.1;
-
-// The clump alone in open space, under self-gravity, with the scene's SPH scheme. A
-// diffuse_core clump relaxes as the compact one does, under the spline law.
-Scene isolation_scene(const Scene& scene, const ClumpConfig& clump) {
-    Scene isolated;
-    isolated.name = scene.name + "_clump";
-    isolated.units = scene.units;
-    isolated.box = Box{scene.box.size, false};
-    isolated.eos = scene.eos;
-    isolated.sph = scene.sph;
-    isolated.viscosity = scene.viscosity;
-    isolated.integrator.courant = scene.integrator.courant;
-    isolated.integrator.t_end = clump.relaxation_time;
-    isolated.gravity = scene.gravity;
-    isolated.gravity.type = GravityType::clump;
-    if (clump.profile == ClumpProfile::diffuse_core) isolated.gravity.law = SofteningLaw::spline;
-    return isolated;
-}
 
 Particles random_sphere(const ClumpConfig& clump, double internal_energy) {
     std::mt19937_64 random(clump.seed);
@@ -188,11 +171,36 @@ DiffuseCoreReport balance(const Particles& particles, const GravityConfig& gravi
 
 } // namespace
 
-RelaxedClump make_clump(const Scene& scene, const ClumpConfig& clump,
-                        double mean_molecular_weight) {
+// A diffuse_core clump relaxes as the compact one does, under the spline law.
+Scene clump_relaxation_scene(const Scene& scene, const ClumpConfig& clump) {
+    Scene isolated;
+    isolated.name = scene.name + "_clump";
+    isolated.units = scene.units;
+    isolated.box = Box{scene.box.size, false};
+    isolated.eos = scene.eos;
+    isolated.sph = scene.sph;
+    isolated.viscosity = scene.viscosity;
+    isolated.integrator.courant = scene.integrator.courant;
+    isolated.integrator.t_end = clump.relaxation_time;
+    isolated.gravity = scene.gravity;
+    isolated.gravity.type = GravityType::clump;
+    if (clump.profile == ClumpProfile::diffuse_core) isolated.gravity.law = SofteningLaw::spline;
+    return isolated;
+}
+
+RelaxedClump make_clump(const Scene& scene, const ClumpConfig& clump, double mean_molecular_weight,
+                        bool show_progress) {
     const double internal_energy = units::internal_energy_from_temperature(
         clump.temperature, mean_molecular_weight, scene.eos.gamma);
-    const Scene isolated = isolation_scene(scene, clump);
+    const Scene isolated = clump_relaxation_scene(scene, clump);
+    const bool astro = scene.units == UnitSystemName::astro;
+    ProgressSettings progress_settings;
+    progress_settings.enabled = show_progress;
+    progress_settings.label = "clump: relaxation";
+    progress_settings.t_end = clump.relaxation_time;
+    progress_settings.time_scale = astro ? units::internal_time_gyr : 1.0;
+    progress_settings.time_unit = astro ? " Gyr" : "";
+    ProgressReporter progress(progress_settings);
     Simulation simulation(isolated, random_sphere(clump, internal_energy));
     const double damping_time = damping_time_fraction * clump.relaxation_time;
     const bool isothermal = clump.preparation != ClumpPreparation::adiabatic;
@@ -207,7 +215,9 @@ RelaxedClump make_clump(const Scene& scene, const ClumpConfig& clump,
                 for (const Field v : {Field::velocity_x, Field::velocity_y, Field::velocity_z})
                     state[v][i] *= damping;
             }
+            progress.update(simulation.steps(), simulation.time(), dt);
         });
+    progress.finish(simulation.steps(), simulation.time());
     RelaxedClump relaxed{simulation.particles(), {}};
     centre(relaxed.particles);
     relaxed.report = measure(relaxed.particles, simulation.steps());

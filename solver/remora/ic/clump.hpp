@@ -41,7 +41,14 @@ struct RelaxedClump {
     ClumpReport report;
 };
 
+// The clump alone in open space, under self-gravity, with the scene's SPH scheme: the scene it
+// relaxes under, also what the memory estimate sizes the relaxation by.
+Scene clump_relaxation_scene(const Scene& scene, const ClumpConfig& clump);
+
 // scene gives the SPH scheme, gamma and the softening; it and clump are in internal units.
-RelaxedClump make_clump(const Scene& scene, const ClumpConfig& clump, double mean_molecular_weight);
+// With show_progress, a line on stderr every few seconds gives the relaxation's step and time
+// against clump.relaxation_time.
+RelaxedClump make_clump(const Scene& scene, const ClumpConfig& clump, double mean_molecular_weight,
+                        bool show_progress = false);
 
 } // namespace remora

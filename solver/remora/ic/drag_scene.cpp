@@ -33,7 +33,8 @@ void append(Particles& particles, const Vector3& position, const Vector3& veloci
 }
 
 // The shift that puts a file clump's centre of mass at the scene's position, or none when it
-// is there to round-off already, so that a clump exported from a scene comes back bit for bit.
+// is there to round-off already, so that a clump exported from a scene comes back where it was
+// (to the ulp of the file's kpc).
 // The file's coordinates are taken as one contiguous cloud, wherever it is centred.
 Vector3 placement_shift(const Particles& clump, const Vector3& centre, const Box& box) {
     const auto& mass = clump[Field::mass];
@@ -120,9 +121,9 @@ namespace {
 
 // The glass scaled to the box, at rest, at the medium's temperature and density.
 Particles medium_from_glass(const Scene& scene, const DragInitialConditions& drag,
-                            DragSceneReport& made) {
-    const Glass glass =
-        cached_glass(drag.medium.particles, drag.medium.glass, scene.sph.neighbours);
+                            DragSceneReport& made, bool show_progress) {
+    const Glass glass = cached_glass(drag.medium.particles, drag.medium.glass, scene.sph.neighbours,
+                                     default_glass_cache(), show_progress);
     made.glass = glass.quality;
     made.medium_density = drag.medium.overdensity * units::critical_density(scene.units);
     made.medium_particle_mass =
@@ -166,8 +167,8 @@ Particles medium_from_file(const Scene& scene, const DragInitialConditions& drag
 
 // The clump the scene makes and relaxes, or the file's, placed at its position with its
 // velocity and temperature.
-Particles placed_clump(const Scene& scene, const DragInitialConditions& drag,
-                       DragSceneReport& made) {
+Particles placed_clump(const Scene& scene, const DragInitialConditions& drag, DragSceneReport& made,
+                       bool show_progress) {
     const Box& box = scene.box;
     const double energy = units::internal_energy_from_temperature(
         drag.clump.temperature, drag.mean_molecular_weight, scene.eos.gamma);
@@ -176,7 +177,8 @@ Particles placed_clump(const Scene& scene, const DragInitialConditions& drag,
         placed.enable(field);
     const Vector3& centre = drag.clump.position;
     if (!drag.clump.file) {
-        const RelaxedClump clump = make_clump(scene, drag.clump, drag.mean_molecular_weight);
+        const RelaxedClump clump =
+            make_clump(scene, drag.clump, drag.mean_molecular_weight, show_progress);
         made.clump = clump.report;
         const Particles& cold = clump.particles;
         for (std::size_t i = 0; i < cold.size(); ++i)
@@ -206,7 +208,7 @@ Particles placed_clump(const Scene& scene, const DragInitialConditions& drag,
 
 } // namespace
 
-Particles assemble_drag_scene(const Scene& scene, DragSceneReport* report) {
+Particles assemble_drag_scene(const Scene& scene, DragSceneReport* report, bool show_progress) {
     const auto& drag = std::get<DragInitialConditions>(scene.initial_conditions);
     const Box& box = scene.box;
     if (!box.periodic || box.size[0] != box.size[1] || box.size[0] != box.size[2])
@@ -214,8 +216,8 @@ Particles assemble_drag_scene(const Scene& scene, DragSceneReport* report) {
 
     DragSceneReport made;
     const Particles medium = drag.medium.file ? medium_from_file(scene, drag, made)
-                                              : medium_from_glass(scene, drag, made);
-    const Particles clump = placed_clump(scene, drag, made);
+                                              : medium_from_glass(scene, drag, made, show_progress);
+    const Particles clump = placed_clump(scene, drag, made, show_progress);
 
     Particles particles;
     for (const Field field : stored_fields)

@@ -39,7 +39,8 @@ struct DragSceneReport {
 nlohmann::json to_json(const DragSceneReport& report);
 
 // The scene must be in internal units. Medium ids are 1..N, clump ids follow; phase marks
-// the clump with 1.
-Particles assemble_drag_scene(const Scene& scene, DragSceneReport* report = nullptr);
+// the clump with 1. show_progress reports the glass's and the clump's relaxation on stderr.
+Particles assemble_drag_scene(const Scene& scene, DragSceneReport* report = nullptr,
+                              bool show_progress = false);
 
 } // namespace remora

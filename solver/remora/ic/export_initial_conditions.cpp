@@ -25,7 +25,8 @@ std::size_t export_initial_conditions(const Scene& user_scene, const std::filesy
     ReorderScratch scratch;
     particles.reorder(order, scratch);
     SnapshotFields extra;
-    if (particles.has(Field::phase)) extra.emplace_back("Phase", &particles[Field::phase]);
+    if (particles.has(Field::phase))
+        extra.emplace_back("Phase", &particles[Field::phase], SnapshotStorage::int32);
     write_snapshot(file, particles, scene.box, 0.0, units::snapshot_units(scene.units), resolved,
                    extra);
     return particles.size();

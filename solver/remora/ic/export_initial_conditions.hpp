@@ -13,8 +13,9 @@ namespace remora {
 // does, for their smoothing lengths and densities. Writes them with write_snapshot (Header,
 // Units in cgs, PartType0 with Coordinates, Velocities, Masses, InternalEnergy,
 // SmoothingLength, Density, ParticleIDs; PartType0/Phase = 1 marks a drag scene's clump), in id
-// order, atomically. The scene is in the user's units; the file is in the solver's internal
-// units, which its Units group states. Returns the number of particles written.
+// order, atomically. The scene is in the user's units; the file is in the snapshots' units
+// (GADGET's kpc, 1e10 Msun and km/s for an astro scene, README "Snapshot units"), which its
+// Units group states. Returns the number of particles written.
 std::size_t export_initial_conditions(const Scene& user_scene, const std::filesystem::path& file);
 
 } // namespace remora

@@ -3,6 +3,7 @@
 #include "remora/diagnostics.hpp"
 #include "remora/io/initial_conditions_file.hpp"
 #include "remora/io/snapshot.hpp"
+#include "remora/progress.hpp"
 #include "remora/simulation.hpp"
 
 #include <cmath>
@@ -24,18 +25,6 @@ constexpr int glass_algorithm_version = 1;
 // Damping per step of the relaxation: strong enough to stop sound waves ringing, weak enough
 // to let particles move a few spacings.
 constexpr double velocity_damping = 0.9;
-
-// The glass is a preparation: relaxed under the smooth, kernel-weighted h rule whatever rule
-// the scene then runs, so that scenes under either rule start from the same glass.
-Scene relaxation_scene(double neighbours) {
-    Scene scene;
-    scene.name = "glass";
-    scene.box = Box{{1.0, 1.0, 1.0}, true};
-    scene.sph.neighbours = neighbours;
-    scene.sph.smoothing_length_rule = SmoothingLengthRule::weighted_count;
-    scene.integrator.max_steps = 1;
-    return scene;
-}
 
 Particles random_particles(long count, std::uint64_t seed) {
     std::mt19937_64 random(seed);
@@ -80,9 +69,28 @@ std::uint64_t fnv1a(const std::string& text) {
 
 } // namespace
 
-Glass make_glass(long particles, const GlassConfig& config, double neighbours) {
-    Simulation simulation(relaxation_scene(neighbours), random_particles(particles, config.seed));
+// The glass is a preparation: relaxed under the smooth, kernel-weighted h rule whatever rule
+// the scene then runs, so that scenes under either rule start from the same glass.
+Scene glass_relaxation_scene(double neighbours) {
+    Scene scene;
+    scene.name = "glass";
+    scene.box = Box{{1.0, 1.0, 1.0}, true};
+    scene.sph.neighbours = neighbours;
+    scene.sph.smoothing_length_rule = SmoothingLengthRule::weighted_count;
+    scene.integrator.max_steps = 1;
+    return scene;
+}
+
+Glass make_glass(long particles, const GlassConfig& config, double neighbours, bool show_progress) {
+    ProgressSettings progress_settings;
+    progress_settings.enabled = show_progress;
+    progress_settings.label = "glass: relaxation";
+    progress_settings.max_steps = config.max_steps;
+    ProgressReporter progress(progress_settings);
+    Simulation simulation(glass_relaxation_scene(neighbours),
+                          random_particles(particles, config.seed));
     GlassQuality quality = measure_quality(simulation.particles(), 0);
+    char scatter_text[64];
     while (quality.density_scatter > config.density_scatter && quality.steps < config.max_steps) {
         simulation.step(simulation.next_timestep().dt);
         // Isothermal, so that pressure follows density; damped, so that the particles settle.
@@ -93,7 +101,11 @@ Glass make_glass(long particles, const GlassConfig& config, double neighbours) {
                 state[v][i] *= velocity_damping;
         }
         quality = measure_quality(simulation.particles(), quality.steps + 1);
+        std::snprintf(scatter_text, sizeof scatter_text, "density scatter %.3g (target %.3g)",
+                      quality.density_scatter, config.density_scatter);
+        progress.update(quality.steps, scatter_text);
     }
+    progress.finish(quality.steps);
     Glass glass;
     glass.quality = quality;
     const Particles& state = simulation.particles();
@@ -127,7 +139,7 @@ fs::path default_glass_cache() {
 }
 
 Glass cached_glass(long particles, const GlassConfig& config, double neighbours,
-                   const fs::path& directory) {
+                   const fs::path& directory, bool show_progress) {
     const fs::path file = glass_cache_file(directory, particles, config, neighbours);
     const Box unit_box{{1.0, 1.0, 1.0}, true};
     if (fs::exists(file)) {
@@ -137,12 +149,12 @@ Glass cached_glass(long particles, const GlassConfig& config, double neighbours,
             glass.positions.push_back({stored[Field::position_x][i], stored[Field::position_y][i],
                                        stored[Field::position_z][i]});
         // Measured again rather than trusted: one density evaluation.
-        const Simulation check(relaxation_scene(neighbours), std::move(stored));
+        const Simulation check(glass_relaxation_scene(neighbours), std::move(stored));
         glass.quality = measure_quality(check.particles(), 0);
         glass.quality.from_cache = true;
         return glass;
     }
-    Glass glass = make_glass(particles, config, neighbours);
+    Glass glass = make_glass(particles, config, neighbours, show_progress);
     Particles stored(glass.positions.size());
     for (const Field field : {Field::position_x, Field::position_y, Field::position_z,
                               Field::velocity_x, Field::velocity_y, Field::velocity_z, Field::mass,

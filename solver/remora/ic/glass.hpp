@@ -23,8 +23,14 @@ struct Glass {
     GlassQuality quality;
 };
 
-// Relaxes a glass of the given size (the hydro uses N_SPH = neighbours).
-Glass make_glass(long particles, const GlassConfig& config, double neighbours);
+// The scene a glass relaxes under (the hydro uses N_SPH = neighbours), in the unit cube: also
+// what the memory estimate sizes the relaxation by.
+Scene glass_relaxation_scene(double neighbours);
+
+// Relaxes a glass of the given size. With show_progress, a line on stderr every few seconds
+// gives the step, the bound config.max_steps and the density scatter against its target.
+Glass make_glass(long particles, const GlassConfig& config, double neighbours,
+                 bool show_progress = false);
 
 // The file a glass is cached in: the key holds every input, so a changed parameter never
 // reads a stale glass.
@@ -37,6 +43,7 @@ std::filesystem::path default_glass_cache();
 // Reads the glass from the cache, or makes it and stores it (written to a unique temporary
 // file, then renamed into place, so that two processes making the same glass never clash).
 Glass cached_glass(long particles, const GlassConfig& config, double neighbours,
-                   const std::filesystem::path& directory = default_glass_cache());
+                   const std::filesystem::path& directory = default_glass_cache(),
+                   bool show_progress = false);
 
 } // namespace remora

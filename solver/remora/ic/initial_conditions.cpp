@@ -8,7 +8,8 @@
 
 namespace remora {
 
-Particles assemble_initial_conditions(const Scene& scene, nlohmann::json* report) {
+Particles assemble_initial_conditions(const Scene& scene, nlohmann::json* report,
+                                      bool show_progress) {
     if (const auto* file = std::get_if<FileInitialConditions>(&scene.initial_conditions)) {
         // A bad file is bad input, like a bad scene: the reader's message names the dataset.
         try {
@@ -21,7 +22,7 @@ Particles assemble_initial_conditions(const Scene& scene, nlohmann::json* report
     }
     if (std::holds_alternative<DragInitialConditions>(scene.initial_conditions)) {
         DragSceneReport made;
-        Particles particles = assemble_drag_scene(scene, &made);
+        Particles particles = assemble_drag_scene(scene, &made, show_progress);
         if (report) *report = to_json(made);
         return particles;
     }

@@ -9,7 +9,9 @@
 namespace remora {
 
 // The scene must be in internal units. When report is given, the generator's own account of
-// what it made (glass quality, clump radius, removed particles) is stored there.
-Particles assemble_initial_conditions(const Scene& scene, nlohmann::json* report = nullptr);
+// what it made (glass quality, clump radius, removed particles) is stored there. show_progress
+// reports the long preparations (the glass, the clump) on stderr as the step loop does.
+Particles assemble_initial_conditions(const Scene& scene, nlohmann::json* report = nullptr,
+                                      bool show_progress = false);
 
 } // namespace remora

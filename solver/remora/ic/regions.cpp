@@ -44,17 +44,38 @@ double volume_of(const Shape& shape) {
     return (box.max[0] - box.min[0]) * (box.max[1] - box.min[1]) * (box.max[2] - box.min[2]);
 }
 
+// The lattice spacing that gives particles of this mass at the region's density.
+double lattice_spacing(const Region& region, double particle_mass) {
+    return std::cbrt(particle_mass / region.density);
+}
+
+// Cells per axis of the lattice over the shape's bounding box: a whole number of cells, at
+// least one. As doubles, so that a scene asking for more cells than a long holds is counted
+// (and refused for its memory) rather than overflowing.
+Vector3 lattice_cells(const Shape& shape, double spacing) {
+    const Bounds bounds = bounds_of(shape);
+    Vector3 cells{};
+    for (int a = 0; a < 3; ++a)
+        cells[a] = std::max(1.0, std::round((bounds.max[a] - bounds.min[a]) / spacing));
+    return cells;
+}
+
+// The particles of a random arrangement: the region's mass over the particle mass.
+double random_particle_count(const Region& region, double particle_mass) {
+    return std::round(region.density * volume_of(region.shape) / particle_mass);
+}
+
 // A cubic lattice of cell-centred points. For a box the spacing is stretched slightly per
 // axis so that a whole number of cells fills it; the region's mass then sets each particle's
 // mass so that the mean density is exact.
 std::vector<Vector3> lattice_points(const Shape& shape, double spacing) {
     const Bounds bounds = bounds_of(shape);
+    const Vector3 cell_counts = lattice_cells(shape, spacing);
     std::array<long, 3> cells{};
     Vector3 step{};
     for (int a = 0; a < 3; ++a) {
-        const double extent = bounds.max[a] - bounds.min[a];
-        cells[a] = std::max(1L, std::lround(extent / spacing));
-        step[a] = extent / static_cast<double>(cells[a]);
+        cells[a] = static_cast<long>(cell_counts[a]);
+        step[a] = (bounds.max[a] - bounds.min[a]) / cell_counts[a];
     }
     std::vector<Vector3> points;
     for (long i = 0; i < cells[0]; ++i)
@@ -103,10 +124,9 @@ void append_region(Particles& particles, const Region& region, const Box& box, d
     const double volume = volume_of(region.shape);
     std::vector<Vector3> points;
     if (region.arrangement == Arrangement::lattice) {
-        points = lattice_points(region.shape, std::cbrt(particle_mass / region.density));
+        points = lattice_points(region.shape, lattice_spacing(region, particle_mass));
     } else {
-        const auto count =
-            static_cast<std::size_t>(std::llround(region.density * volume / particle_mass));
+        const auto count = static_cast<std::size_t>(random_particle_count(region, particle_mass));
         points = random_points(region.shape, count, random);
     }
     if (points.empty())
@@ -151,6 +171,19 @@ void inject_point_energy(Particles& particles, const PointEnergy& point, const B
 }
 
 } // namespace
+
+double region_particle_count(const Region& region, double particle_mass) {
+    if (region.arrangement == Arrangement::random)
+        return random_particle_count(region, particle_mass);
+    const Vector3 cells = lattice_cells(region.shape, lattice_spacing(region, particle_mass));
+    const double lattice = cells[0] * cells[1] * cells[2];
+    if (std::holds_alternative<BoxShape>(region.shape)) return lattice;
+    const Bounds bounds = bounds_of(region.shape);
+    const double bounding_volume = (bounds.max[0] - bounds.min[0]) *
+                                   (bounds.max[1] - bounds.min[1]) *
+                                   (bounds.max[2] - bounds.min[2]);
+    return lattice * volume_of(region.shape) / bounding_volume;
+}
 
 Particles generate_regions(const RegionsInitialConditions& spec, const Box& box, double gamma,
                            std::uint64_t seed) {

@@ -148,6 +148,15 @@ std::vector<double> Dataset::read_doubles() const {
     return values;
 }
 
+std::vector<double> Dataset::read_numbers() const {
+    const H5T_class_t type_class = H5Tget_class(stored_type().get());
+    if (type_class != H5T_FLOAT && type_class != H5T_INTEGER)
+        location_.fail("expected numbers, found " + type_class_name(type_class) + " data");
+    std::vector<double> values(element_count());
+    read(H5T_NATIVE_DOUBLE, values.data());
+    return values;
+}
+
 std::vector<std::uint64_t> Dataset::read_uint64() const {
     const TypeHandle type = stored_type();
     const H5T_class_t type_class = H5Tget_class(type.get());
@@ -174,6 +183,10 @@ void Dataset::write_doubles(std::span<const double> values) {
 
 void Dataset::write_uint64(std::span<const std::uint64_t> values) {
     write(H5T_NATIVE_UINT64, values.size(), values.data());
+}
+
+void Dataset::write_int32(std::span<const std::int32_t> values) {
+    write(H5T_NATIVE_INT32, values.size(), values.data());
 }
 
 TypeHandle Dataset::stored_type() const {

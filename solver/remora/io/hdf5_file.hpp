@@ -98,12 +98,15 @@ public:
 
     // Floating-point data of any precision, converted by HDF5 to double.
     std::vector<double> read_doubles() const;
+    // Floating-point or integer data, converted by HDF5 to double (integers beyond 2^53 round).
+    std::vector<double> read_numbers() const;
     // Integer data of any width and signedness; negative values are rejected rather than
     // letting HDF5 clamp them to zero.
     std::vector<std::uint64_t> read_uint64() const;
 
     void write_doubles(std::span<const double> values);
     void write_uint64(std::span<const std::uint64_t> values);
+    void write_int32(std::span<const std::int32_t> values);
 
 private:
     TypeHandle stored_type() const;
@@ -130,6 +133,7 @@ public:
     void write_vectors(const std::string& name, std::span<const double> x,
                        std::span<const double> y, std::span<const double> z);
     void write_uint64(const std::string& name, std::span<const std::uint64_t> values);
+    void write_int32(const std::string& name, std::span<const std::int32_t> values);
 
     void write_attribute(const std::string& name, double value);
     void write_attribute(const std::string& name, int value);

@@ -82,6 +82,10 @@ void Group::write_uint64(const std::string& name, std::span<const std::uint64_t>
     create_dataset(name, H5T_STD_U64LE, {values.size()}).write_uint64(values);
 }
 
+void Group::write_int32(const std::string& name, std::span<const std::int32_t> values) {
+    create_dataset(name, H5T_STD_I32LE, {values.size()}).write_int32(values);
+}
+
 void Group::write_attribute(const std::string& name, double value) {
     write_attribute_data(name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &value);
 }

@@ -88,15 +88,22 @@ Ids read_ids(const hdf5::Group& gas, std::size_t count) {
     return ids;
 }
 
-// The dataset's values times factor (its unit in the solver's), checked finite after the
-// scaling, which can overflow a finite value (found by fuzz/ic_file_fuzzer).
-Column read_column(const hdf5::Group& gas, const std::string& name, std::size_t count,
-                   std::size_t components, const Ids& ids, double factor = 1.0) {
-    const hdf5::Dataset dataset = gas.open_dataset(name);
+// The dataset, with `components` values per particle, every one written.
+hdf5::Dataset open_per_particle(const hdf5::Group& gas, const std::string& name, std::size_t count,
+                                std::size_t components) {
+    hdf5::Dataset dataset = gas.open_dataset(name);
     dataset.require_shape(components == 1 ? std::vector<hsize_t>{count}
                                           : std::vector<hsize_t>{count, components});
     // Unwritten elements would read back as the fill value, data that nobody wrote.
     dataset.require_stored();
+    return dataset;
+}
+
+// The dataset's values times factor (its unit in the solver's), checked finite after the
+// scaling, which can overflow a finite value (found by fuzz/ic_file_fuzzer).
+Column read_column(const hdf5::Group& gas, const std::string& name, std::size_t count,
+                   std::size_t components, const Ids& ids, double factor = 1.0) {
+    const hdf5::Dataset dataset = open_per_particle(gas, name, count, components);
     Column column{dataset.location(), components, dataset.read_doubles()};
     if (factor != 1.0)
         for (double& value : column.values)
@@ -129,6 +136,14 @@ void store_vectors(Particles& particles, const Column& column, const std::array<
         for (std::size_t i = 0; i < particles.size(); ++i)
             component[i] = column.values[3 * i + axis];
     }
+}
+
+// Phase labels: integers as remora writes them, or float64 as it wrote them before.
+Column read_phases(const hdf5::Group& gas, std::size_t count, const Ids& ids) {
+    const hdf5::Dataset dataset = open_per_particle(gas, "Phase", count, 1);
+    Column phases{dataset.location(), 1, dataset.read_numbers()};
+    require(phases, ids, is_finite, "a finite value");
+    return phases;
 }
 
 // Factors from the file's units to the solver's: 1 where they agree.
@@ -203,8 +218,7 @@ Particles read_initial_conditions(const std::filesystem::path& file, const Box& 
         require(smoothing_lengths, ids, is_non_negative, "a non-negative smoothing length");
         store(particles, Field::smoothing_length, std::move(smoothing_lengths));
     }
-    if (gas.contains("Phase"))
-        store(particles, Field::phase, read_column(gas, "Phase", count, 1, ids));
+    if (gas.contains("Phase")) store(particles, Field::phase, read_phases(gas, count, ids));
     return particles;
 }
 

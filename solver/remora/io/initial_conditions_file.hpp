@@ -24,7 +24,8 @@ struct InitialConditionsReading {
 
 // Reads PartType0/{Coordinates, Velocities, Masses, InternalEnergy (or Temperature),
 // ParticleIDs} and, if present, PartType0/SmoothingLength and PartType0/Phase. Reals may be
-// stored as float or double, ids as any integer type. Returns particles with position_*,
+// stored as float or double, ids and Phase as any integer type (Phase also as a real, as
+// solvers before issue 18 wrote it). Returns particles with position_*,
 // velocity_*, mass and internal_energy (and smoothing_length and phase if present) enabled and
 // the ids set. Throws std::runtime_error for a missing, non-HDF5 or truncated file, a missing
 // group or dataset, a wrong shape or element type, zero particles, a dataset not fully written

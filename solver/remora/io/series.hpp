@@ -1,6 +1,8 @@
 #pragma once
-// The time series: one CSV row of conserved totals per step.
+// The time series: one CSV row of conserved totals per step, in the output units, each
+// column named with its unit (time_gyr, total_energy_erg).
 #include "remora/diagnostics.hpp"
+#include "remora/io/output_units.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -9,12 +11,13 @@ namespace remora {
 
 class SeriesWriter {
 public:
-    explicit SeriesWriter(const std::filesystem::path& file);
+    SeriesWriter(const std::filesystem::path& file, const OutputUnits& units);
     void write(long step, double time, double dt, const ConservedTotals& totals);
     void close();
 
 private:
     std::filesystem::path file_;
+    OutputUnits units_;
     std::ofstream stream_;
 };
 

@@ -1,8 +1,10 @@
 #include "remora/io/snapshot.hpp"
 
 #include "remora/io/hdf5_file.hpp"
+#include "remora/units.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -13,8 +15,18 @@ namespace {
 // GADGET's header arrays have one slot per particle type; gas is type 0.
 constexpr std::size_t particle_type_count = 6;
 
+// The values times factor, in storage unless the factor is 1, when they are the input itself.
+std::span<const double> scaled(std::span<const double> values, double factor,
+                               std::vector<double>& storage) {
+    if (factor == 1.0) return values;
+    storage.resize(values.size());
+    for (std::size_t i = 0; i < values.size(); ++i)
+        storage[i] = values[i] * factor;
+    return storage;
+}
+
 void write_header(hdf5::File& output, std::size_t count, const Box& box, double time,
-                  const std::string& resolved_scene_json) {
+                  const units::SnapshotScaling& scaling, const std::string& resolved_scene_json) {
     hdf5::Group header = output.create_group("Header");
     // NumPart_ThisFile has no high word, so a single-file snapshot cannot hold more.
     if (count > std::numeric_limits<std::uint32_t>::max())
@@ -27,15 +39,17 @@ void write_header(hdf5::File& output, std::size_t count, const Box& box, double 
 
     // GADGET's BoxSize is one number, which yt's GADGET front end requires; a box with unequal
     // sides has no GADGET form and gets SWIFT's three.
-    if (box.size[0] == box.size[1] && box.size[1] == box.size[2])
-        header.write_attribute("BoxSize", box.size[0]);
+    std::vector<double> sides;
+    const std::span<const double> size = scaled(box.size, scaling.length, sides);
+    if (size[0] == size[1] && size[1] == size[2])
+        header.write_attribute("BoxSize", size[0]);
     else
-        header.write_attribute("BoxSize", std::span<const double>(box.size));
+        header.write_attribute("BoxSize", size);
     header.write_attribute("NumPart_ThisFile", std::span<const std::uint32_t>(counts));
     header.write_attribute("NumPart_Total", std::span<const std::uint32_t>(counts));
     header.write_attribute("NumPart_Total_HighWord", std::span<const std::uint32_t>(high_words));
     header.write_attribute("MassTable", std::span<const double>(mass_table));
-    header.write_attribute("Time", time);
+    header.write_attribute("Time", time * scaling.time);
     header.write_attribute("Redshift", 0.0);
     header.write_attribute("NumFilesPerSnapshot", 1);
     header.write_attribute("Flag_Entropy_ICs", 0);
@@ -58,37 +72,61 @@ void write_units(hdf5::File& output, const UnitSystem& units) {
     group.write_attribute("Unit temperature in cgs (U_T)", units.temperature_cgs);
 }
 
-void write_extra_field(hdf5::Group& gas, const std::string& name, const std::vector<double>* values,
-                       std::size_t count) {
-    if (values == nullptr) gas.location().child(name).fail("extra field has no data");
-    if (values->size() != count)
-        gas.location().child(name).fail("extra field has " + std::to_string(values->size()) +
-                                        " values for " + std::to_string(count) + " particles");
-    gas.write_doubles(name, *values);
+void write_integers(hdf5::Group& gas, const std::string& name, const std::vector<double>& values) {
+    std::vector<std::int32_t> integers(values.size());
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        const double value = values[i];
+        if (!(value >= std::numeric_limits<std::int32_t>::min() &&
+              value <= std::numeric_limits<std::int32_t>::max() && value == std::trunc(value)))
+            gas.location().child(name).fail("value " + std::to_string(i) + " is " +
+                                            std::to_string(value) + ", not a 32-bit integer");
+        integers[i] = static_cast<std::int32_t>(value);
+    }
+    gas.write_int32(name, integers);
 }
 
-void write_gas(hdf5::File& output, const Particles& particles, const SnapshotFields& extra) {
+void write_extra_field(hdf5::Group& gas, const SnapshotField& field, std::size_t count) {
+    if (field.values == nullptr) gas.location().child(field.name).fail("extra field has no data");
+    const std::vector<double>& values = *field.values;
+    if (values.size() != count)
+        gas.location()
+            .child(field.name)
+            .fail("extra field has " + std::to_string(values.size()) + " values for " +
+                  std::to_string(count) + " particles");
+    if (field.storage == SnapshotStorage::int32)
+        write_integers(gas, field.name, values);
+    else
+        gas.write_doubles(field.name, values);
+}
+
+void write_gas(hdf5::File& output, const Particles& particles,
+               const units::SnapshotScaling& scaling, const SnapshotFields& extra) {
     hdf5::Group gas = output.create_group("PartType0");
-    gas.write_vectors("Coordinates", particles[Field::position_x], particles[Field::position_y],
-                      particles[Field::position_z]);
+    std::vector<double> x, y, z;
+    gas.write_vectors("Coordinates", scaled(particles[Field::position_x], scaling.length, x),
+                      scaled(particles[Field::position_y], scaling.length, y),
+                      scaled(particles[Field::position_z], scaling.length, z));
     gas.write_vectors("Velocities", particles[Field::velocity_x], particles[Field::velocity_y],
                       particles[Field::velocity_z]);
     gas.write_doubles("Masses", particles[Field::mass]);
-    gas.write_doubles("SmoothingLength", particles[Field::smoothing_length]);
+    std::vector<double> scratch;
+    gas.write_doubles("SmoothingLength",
+                      scaled(particles[Field::smoothing_length], scaling.length, scratch));
     gas.write_doubles("InternalEnergy", particles[Field::internal_energy]);
-    gas.write_doubles("Density", particles[Field::density]);
+    gas.write_doubles("Density", scaled(particles[Field::density], scaling.density, scratch));
     gas.write_uint64("ParticleIDs", particles.ids());
-    for (const auto& [name, values] : extra)
-        write_extra_field(gas, name, values, particles.size());
+    for (const SnapshotField& field : extra)
+        write_extra_field(gas, field, particles.size());
 }
 
 void write_contents(const std::filesystem::path& file, const Particles& particles, const Box& box,
                     double time, const UnitSystem& units, const std::string& resolved_scene_json,
                     const SnapshotFields& extra_fields) {
+    const units::SnapshotScaling scaling = units::snapshot_scaling(units);
     hdf5::File output = hdf5::File::create(file);
-    write_header(output, particles.size(), box, time, resolved_scene_json);
-    write_units(output, units);
-    write_gas(output, particles, extra_fields);
+    write_header(output, particles.size(), box, time, scaling, resolved_scene_json);
+    write_units(output, scaling.file);
+    write_gas(output, particles, scaling, extra_fields);
     output.close();
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// The cgs value of each code unit, written to snapshots so that readers such as yt can attach
-// physical units. The defaults say "code units": every quantity is a pure number.
+// The cgs value of each unit a set of numbers is in: the solver's (units::snapshot_units), or a
+// file's, which its Units group states so that readers can attach physical units. The defaults
+// say "code units": every quantity is a pure number.
 
 namespace remora {
 

@@ -57,20 +57,35 @@ ClumpSample sample_clump(const Particles& particles, const Box& box, double time
     return sample;
 }
 
-ClumpSeriesWriter::ClumpSeriesWriter(const std::filesystem::path& file)
-    : file_(file), stream_(file) {
+ClumpSeriesWriter::ClumpSeriesWriter(const std::filesystem::path& file, const OutputUnits& units)
+    : file_(file), units_(units), stream_(file) {
     if (!stream_) throw std::runtime_error(file.string() + ": cannot open the clump series");
     stream_.precision(12);
-    stream_ << "time,x,y,z,relative_vx,relative_vy,relative_vz,speed,forcing_fx,forcing_fy,"
-               "forcing_fz,mean_h_clump,mean_h_hot,remoras\n";
+    stream_ << units.column("time", Quantity::time);
+    for (const char* axis : {"x", "y", "z"})
+        stream_ << ',' << units.column(axis, Quantity::length);
+    for (const char* axis : {"relative_vx", "relative_vy", "relative_vz", "speed"})
+        stream_ << ',' << units.column(axis, Quantity::velocity);
+    for (const char* axis : {"forcing_fx", "forcing_fy", "forcing_fz"})
+        stream_ << ',' << units.column(axis, Quantity::force);
+    stream_ << ',' << units.column("mean_h_clump", Quantity::length) << ','
+            << units.column("mean_h_hot", Quantity::length) << ",remoras\n";
 }
 
 void ClumpSeriesWriter::write(const ClumpSample& s) {
-    stream_ << s.time << ',' << s.position[0] << ',' << s.position[1] << ',' << s.position[2] << ','
-            << s.relative_velocity[0] << ',' << s.relative_velocity[1] << ','
-            << s.relative_velocity[2] << ',' << s.speed << ',' << s.forcing_force[0] << ','
-            << s.forcing_force[1] << ',' << s.forcing_force[2] << ',' << s.mean_h_clump << ','
-            << s.mean_h_hot << ',' << s.remoras << '\n';
+    const double to_length = units_.factor(Quantity::length);
+    const double to_velocity = units_.factor(Quantity::velocity);
+    const double to_force = units_.factor(Quantity::force);
+    stream_ << s.time * units_.factor(Quantity::time);
+    for (const double x : s.position)
+        stream_ << ',' << x * to_length;
+    for (const double v : s.relative_velocity)
+        stream_ << ',' << v * to_velocity;
+    stream_ << ',' << s.speed * to_velocity;
+    for (const double f : s.forcing_force)
+        stream_ << ',' << f * to_force;
+    stream_ << ',' << s.mean_h_clump * to_length << ',' << s.mean_h_hot * to_length << ','
+            << s.remoras << '\n';
 }
 
 void ClumpSeriesWriter::close() {

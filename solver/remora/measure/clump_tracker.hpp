@@ -2,6 +2,7 @@
 // Per-step measurements of a drag scene: the clump's centre of mass, its velocity relative to
 // the hot gas's bulk velocity, the forcing force, and the mean smoothing length of each phase.
 #include "remora/box.hpp"
+#include "remora/io/output_units.hpp"
 #include "remora/particles.hpp"
 #include "remora/spec/scene.hpp"
 
@@ -29,15 +30,17 @@ struct ClumpSample {
 ClumpSample sample_clump(const Particles& particles, const Box& box, double time,
                          const Vector3& forcing_force);
 
-// Writes samples as CSV (clump.csv beside series.csv).
+// Writes samples as CSV (clump.csv beside series.csv), in the output units, each column named
+// with its unit (time_gyr, x_mpc, speed_km_s, forcing_fx_dyn).
 class ClumpSeriesWriter {
 public:
-    explicit ClumpSeriesWriter(const std::filesystem::path& file);
+    ClumpSeriesWriter(const std::filesystem::path& file, const OutputUnits& units);
     void write(const ClumpSample& sample);
     void close();
 
 private:
     std::filesystem::path file_;
+    OutputUnits units_;
     std::ofstream stream_;
 };
 

@@ -20,12 +20,11 @@ DragMeasurements::DragMeasurements(const Scene& scene, const Simulation& simulat
     const Particles& particles = simulation.particles();
     if (!particles.has(Field::phase)) return;
     const auto& ids = particles.ids();
-    series_.emplace(directory / "clump.csv");
-    const double time_scale = scene.units == UnitSystemName::astro ? units::internal_time_gyr : 1.0;
+    series_.emplace(directory / "clump.csv", OutputUnits(scene.units));
     remoras_.emplace(
         *std::max_element(ids.begin(), ids.end()),
         remora_rules({scene.measurement.remora_radius, scene.measurement.remora_speed_fraction}),
-        scene.measurement.transient, time_scale);
+        scene.measurement.transient, OutputUnits(scene.units));
     radial_.emplace(radial_shell_width, radial_max_radius);
     record(sample_clump(particles, scene.box, 0.0, {}));
 }
@@ -43,7 +42,7 @@ void DragMeasurements::after_step(const Simulation& simulation, double dt) {
 
 nlohmann::json DragMeasurements::finish(double gas_density) {
     series_->close();
-    radial_->write_csv(directory_ / "radial.csv");
+    radial_->write_csv(directory_ / "radial.csv", OutputUnits(scene_.units));
     const auto& drag = std::get<DragInitialConditions>(scene_.initial_conditions);
     const double hot_energy = units::internal_energy_from_temperature(
         drag.medium.temperature, drag.mean_molecular_weight, scene_.eos.gamma);

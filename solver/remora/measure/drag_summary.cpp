@@ -3,7 +3,6 @@
 #include "remora/measure/drag_fit.hpp"
 #include "remora/measure/force_average.hpp"
 #include "remora/symmetrisation.hpp"
-#include "remora/units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,17 +10,6 @@
 namespace remora::measure {
 
 namespace {
-
-// Output units: Mpc, km/s, Gyr and dyne for astro scenes; code units otherwise.
-struct OutputScale {
-    double time = 1.0, force = 1.0;
-};
-
-OutputScale output_scale(UnitSystemName system) {
-    if (system == UnitSystemName::code) return {};
-    const double mass_g = units::internal_mass_msun * units::grams_per_msun;
-    return {units::internal_time_gyr, mass_g * units::centimetres_per_km / units::internal_time_s};
-}
 
 double mean_after(const std::vector<ClumpSample>& samples, double t_start,
                   double ClumpSample::*field) {
@@ -40,15 +28,15 @@ double symmetrised(Symmetrisation choice, double h_clump, double h_hot) {
         choice, [&](auto policy) { return decltype(policy)::smoothing_length(h_clump, h_hot); });
 }
 
-nlohmann::json fit_json(const SweptMassFit& fit, const OutputScale& scale) {
+nlohmann::json fit_json(const SweptMassFit& fit) {
     auto number = [](double value) {
         return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
     };
-    return {{"t_start", number(fit.t_start * scale.time)},
-            {"t_end", number(fit.t_end * scale.time)},
+    return {{"t_start", number(fit.t_start)},
+            {"t_end", number(fit.t_end)},
             {"points", fit.points},
             {"v0", number(fit.v0)},
-            {"t_half", number(fit.t_half * scale.time)},
+            {"t_half", number(fit.t_half)},
             {"r_eff", number(fit.r_eff)},
             {"residual_rms", number(fit.residual_rms)},
             {"lag1_autocorrelation", number(fit.lag1_autocorrelation)},
@@ -60,7 +48,6 @@ nlohmann::json fit_json(const SweptMassFit& fit, const OutputScale& scale) {
 
 nlohmann::json summarise_drag(const std::vector<ClumpSample>& samples, const Scene& scene,
                               double gas_density, double hot_sound_speed) {
-    const OutputScale scale = output_scale(scene.units);
     const double t_start = scene.measurement.transient;
     const double t_end = samples.back().time;
     const double clump_mass = samples.front().clump_mass;
@@ -97,8 +84,8 @@ nlohmann::json summarise_drag(const std::vector<ClumpSample>& samples, const Sce
         const MeanWithError drag = time_average(time, force, t_start);
         r_eff = radius_from_drag(drag.mean, gas_density, initial_speed);
         estimator = "constant_velocity_force";
-        record["force"] = {{"mean", drag.mean * scale.force},
-                           {"standard_error", drag.standard_error * scale.force},
+        record["force"] = {{"mean", drag.mean},
+                           {"standard_error", drag.standard_error},
                            {"samples", drag.samples},
                            {"block_size", drag.block_size},
                            {"plateau_found", drag.plateau_found}};
@@ -115,7 +102,7 @@ nlohmann::json summarise_drag(const std::vector<ClumpSample>& samples, const Sce
              local_radius(time, speed, clump_mass, gas_density, scene.measurement.local_window))
             if (point.time >= t_start && std::isfinite(point.radius)) local.push_back(point.radius);
         std::sort(local.begin(), local.end());
-        record["fit"] = fit_json(fits.nominal, scale);
+        record["fit"] = fit_json(fits.nominal);
         record["fit_window_sensitivity"] = {{"shorter", fits.relative_change_shorter},
                                             {"longer", fits.relative_change_longer}};
         record["early_radius"] = std::isfinite(early) ? nlohmann::json(early) : nlohmann::json();

@@ -35,8 +35,8 @@ std::vector<RemoraRule> remora_rules(const RemoraRule& main) {
 }
 
 RemoraTracker::RemoraTracker(std::uint64_t max_id, std::vector<RemoraRule> rules, double transient,
-                             double time_scale)
-    : longest_trap_(max_id + 1, 0.0), transient_(transient), time_scale_(time_scale) {
+                             const OutputUnits& units)
+    : longest_trap_(max_id + 1, 0.0), transient_(transient), units_(units) {
     for (const RemoraRule& rule : rules)
         counts_.push_back({rule, std::vector<double>(max_id + 1, 0.0)});
 }
@@ -114,7 +114,7 @@ nlohmann::json RemoraTracker::summary() const {
         const std::uint64_t id = longest_trapped_id();
         const auto& path = paths_.at(id);
         record["path"] = {{"particle_id", id},
-                          {"longest_trap", longest_trap_[id] * time_scale_},
+                          {"longest_trap", longest_trap_[id]},
                           {"remora", std::any_of(path.begin(), path.end(),
                                                  [](const PathPoint& p) { return p.remora; })}};
     }
@@ -124,12 +124,23 @@ nlohmann::json RemoraTracker::summary() const {
 void RemoraTracker::write_path_csv(const std::filesystem::path& file) const {
     std::ofstream stream(file);
     stream.precision(10);
-    stream << "time,dx,dy,dz,dvx,dvy,dvz,remora\n";
+    stream << units_.column("time", Quantity::time);
+    for (const char* axis : {"dx", "dy", "dz"})
+        stream << ',' << units_.column(axis, Quantity::length);
+    for (const char* axis : {"dvx", "dvy", "dvz"})
+        stream << ',' << units_.column(axis, Quantity::velocity);
+    stream << ",remora\n";
+    const double to_length = units_.factor(Quantity::length);
+    const double to_velocity = units_.factor(Quantity::velocity);
     if (!paths_.empty())
-        for (const PathPoint& p : paths_.at(longest_trapped_id()))
-            stream << p.time * time_scale_ << ',' << p.offset[0] << ',' << p.offset[1] << ','
-                   << p.offset[2] << ',' << p.relative_velocity[0] << ',' << p.relative_velocity[1]
-                   << ',' << p.relative_velocity[2] << ',' << p.remora << '\n';
+        for (const PathPoint& p : paths_.at(longest_trapped_id())) {
+            stream << p.time * units_.factor(Quantity::time);
+            for (const double x : p.offset)
+                stream << ',' << x * to_length;
+            for (const double v : p.relative_velocity)
+                stream << ',' << v * to_velocity;
+            stream << ',' << p.remora << '\n';
+        }
     stream.close();
     if (!stream) throw std::runtime_error(file.string() + ": writing the remora path failed");
 }
@@ -152,17 +163,18 @@ void RadialDistribution::accumulate(const Particles& particles, const Box& box,
     expected_per_volume_ += static_cast<double>(hot) / box.volume();
 }
 
-void RadialDistribution::write_csv(const std::filesystem::path& file) const {
+void RadialDistribution::write_csv(const std::filesystem::path& file,
+                                   const OutputUnits& units) const {
     std::ofstream stream(file);
     stream.precision(10);
-    stream << "radius,correlation\n";
+    stream << units.column("radius", Quantity::length) << ",correlation\n";
     for (std::size_t k = 0; k < counts_.size(); ++k) {
         const double inner = k * shell_width_, outer = (k + 1) * shell_width_;
         const double volume =
             4.0 / 3.0 * std::numbers::pi * (outer * outer * outer - inner * inner * inner);
         const double expected = expected_per_volume_ * volume;
-        stream << 0.5 * (inner + outer) << ',' << (expected > 0.0 ? counts_[k] / expected : 0.0)
-               << '\n';
+        stream << 0.5 * (inner + outer) * units.factor(Quantity::length) << ','
+               << (expected > 0.0 ? counts_[k] / expected : 0.0) << '\n';
     }
     stream.close();
     if (!stream)

@@ -37,15 +37,15 @@ std::vector<RemoraRule> remora_rules(const RemoraRule& main);
 
 class RemoraTracker {
 public:
-    // Counts after transient enter the time means; time_scale converts times for the outputs.
+    // Counts after transient enter the time means; remora_path.csv is in the output units.
     RemoraTracker(std::uint64_t max_id, std::vector<RemoraRule> rules, double transient,
-                  double time_scale);
+                  const OutputUnits& units);
 
     // Advances every hot particle's trapped time by dt; returns the count under the main rule.
     long update(const Particles& particles, const Box& box, const ClumpSample& clump, double dt);
 
     // Per rule: the time mean after the transient, the maximum and the final count; and which
-    // particle remora_path.csv follows.
+    // particle remora_path.csv follows (its longest trap in internal units).
     nlohmann::json summary() const;
     // time, clump-frame position and velocity, and whether the main rule counts it then.
     void write_path_csv(const std::filesystem::path& file) const;
@@ -67,15 +67,17 @@ private:
     std::vector<RuleCount> counts_;
     std::vector<double> longest_trap_; // by particle id, main rule
     std::unordered_map<std::uint64_t, std::vector<PathPoint>> paths_;
-    double transient_, time_scale_, measured_time_ = 0.0;
+    double transient_;
+    OutputUnits units_;
+    double measured_time_ = 0.0;
 };
 
 class RadialDistribution {
 public:
     RadialDistribution(double shell_width, double max_radius);
     void accumulate(const Particles& particles, const Box& box, const ClumpSample& clump);
-    // radius, 1 + xi(r)
-    void write_csv(const std::filesystem::path& file) const;
+    // radius (in the output units), 1 + xi(r)
+    void write_csv(const std::filesystem::path& file, const OutputUnits& units) const;
 
 private:
     double shell_width_;
