@@ -10,6 +10,7 @@ scheme_space.py), when it exists.
 """
 import math
 import os
+import sys
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -341,7 +342,8 @@ def mach_section(report):
 
 
 def symmetrisation_section(report):
-    constant = report.database.runs("symmetrisation")
+    constant = sorted(report.database.runs("symmetrisation"),
+                      key=lambda r: study.SYMMETRISATIONS.index(r.coordinates["symmetrisation"]))
     free = report.database.runs("symmetrisation_free")
     if not constant and not free:
         return
@@ -362,7 +364,7 @@ def symmetrisation_section(report):
                        f"four methods; R_eff/h_ij spans {min(ratios):.2f}–{max(ratios):.2f}.\n")
     if free:
         report.add("The free Table 2 ×1 cells (seed 1), R_eff (Mpc) and R_eff/h_ij:\n")
-        methods = ["arithmetic", "geometric", "harmonic", "kernel_average"]
+        methods = study.SYMMETRISATIONS
         rows = []
         for regime, label in study.REGIMES.items():
             row = [label]
@@ -565,11 +567,10 @@ def main():
         for line in scheme_space.section(space, arguments.figures, arguments.out):
             report.add(line)
     else:
-        report.add("## What sets the drag\n")
-        report.add(f"*Not remade here: {arguments.scheme_db} is not on this machine. "
-                   "`results/scheme_space.md` holds the section as `make scheme-space` last "
-                   "wrote it (issue 10, under the kernel-weighted h rule, remora's default "
-                   "then).*\n")
+        # A section whose data was not made is left out, not written as a note.
+        print(f"report: no {arguments.scheme_db}, so no 'What sets the drag' section "
+              "(`make scheme-space` makes it; results/scheme_space.md holds it as last made)",
+              file=sys.stderr)
     report.add(f"\n*Generated {datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC.*")
     report.write()
 

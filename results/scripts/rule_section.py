@@ -13,7 +13,7 @@ from study import g, pm, table
 # Each rule and the suffix of its campaigns' names.
 RULES = {"neighbour_count": "", "weighted_count": "_weighted_count"}
 TITLES = {"neighbour_count": "neighbour count", "weighted_count": "weighted count"}
-METHODS = ["arithmetic", "geometric", "harmonic", "kernel_average"]
+METHODS = study.SYMMETRISATIONS
 
 
 def runs_by_rule(database, campaign):

@@ -17,6 +17,9 @@ import numpy as np
 
 PAPER_DIRECTORY = Path(__file__).resolve().parents[2] / "campaign" / "specs" / "paper"
 REGIMES = {"mach_1/3": "1/3", "mach_1": "1", "mach_2": "2"}
+# The four force symmetrisations in the order every table lists them (not the job ids', which
+# change with the scenes).
+SYMMETRISATIONS = ["arithmetic", "geometric", "harmonic", "kernel_average"]
 FACTOR_AXES = {"table2": "n_hot_factor", "table3": "rho_hot_factor"}
 
 

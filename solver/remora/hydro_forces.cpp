@@ -55,17 +55,26 @@ HydroArrays arrays_of(Particles& particles, const Scene& scene) {
 template <bool Switches> HydroSide side_of(const HydroArrays& a, std::size_t k) {
     const double switch_factor = a.balsara ? a.balsara[k] : 1.0;
     if constexpr (!Switches)
-        return {a.mass[k], a.h[k], a.density[k], a.pressure[k], a.sound_speed[k], switch_factor};
+        return {.mass = a.mass[k],
+                .smoothing_length = a.h[k],
+                .density = a.density[k],
+                .pressure = a.pressure[k],
+                .sound_speed = a.sound_speed[k],
+                .viscosity_factor = switch_factor,
+                .internal_energy = 0.0,
+                .grad_h_factor = 1.0,
+                .energy_density = 0.0};
     else
-        return {a.mass[k],
-                a.h[k],
-                a.density[k],
-                a.pressure[k],
-                a.sound_speed[k],
-                a.alpha ? switch_factor * (a.alpha[k] / a.alpha_max) : switch_factor,
-                a.internal_energy[k],
-                a.grad_h_factor ? a.grad_h_factor[k] : 1.0,
-                a.energy_density ? a.energy_density[k] : 0.0};
+        return {.mass = a.mass[k],
+                .smoothing_length = a.h[k],
+                .density = a.density[k],
+                .pressure = a.pressure[k],
+                .sound_speed = a.sound_speed[k],
+                .viscosity_factor =
+                    a.alpha ? switch_factor * (a.alpha[k] / a.alpha_max) : switch_factor,
+                .internal_energy = a.internal_energy[k],
+                .grad_h_factor = a.grad_h_factor ? a.grad_h_factor[k] : 1.0,
+                .energy_density = a.energy_density ? a.energy_density[k] : 0.0};
 }
 
 // Each particle gathers what its neighbours exert on it: no two threads write one particle.
@@ -115,11 +124,15 @@ std::uint64_t compute_hydro_forces(Particles& particles, const Box& box,
                                    const ActiveSet& active) {
     const HydroArrays arrays = arrays_of(particles, scene);
     const PairParameters parameters{
-        {scene.viscosity.alpha, scene.viscosity.beta, scene.viscosity.eta2,
-         scene.viscosity.type == ViscosityType::signal_velocity},
-        scene.sph.formulation == Formulation::pressure_energy,
-        scene.eos.gamma,
-        scene.sph.conduction.type == ConductionType::price2008 ? scene.sph.conduction.alpha : 0.0};
+        .viscosity = {.alpha = scene.viscosity.alpha,
+                      .beta = scene.viscosity.beta,
+                      .eta2 = scene.viscosity.eta2,
+                      .signal_velocity = scene.viscosity.type == ViscosityType::signal_velocity},
+        .pressure_energy = scene.sph.formulation == Formulation::pressure_energy,
+        .gamma = scene.eos.gamma,
+        .conduction_alpha = scene.sph.conduction.type == ConductionType::price2008
+                                ? scene.sph.conduction.alpha
+                                : 0.0};
     const bool switches = arrays.alpha || arrays.grad_h_factor || arrays.energy_density ||
                           parameters.conduction_alpha > 0.0 || parameters.viscosity.signal_velocity;
     return with_force_kernel(scene.sph, [&](auto policy) {

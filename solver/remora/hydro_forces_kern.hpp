@@ -50,15 +50,19 @@ struct PairParameters {
     double conduction_alpha = 0.0; // 0: no conduction
 };
 
+// Compared whole, field by field, so that a field added later is compared too (the symmetry
+// tests); a NaN equals nothing, so a NaN result never passes for another.
 struct PairResult {
     double ax, ay, az; // acceleration of the receiving particle
     double du;         // its internal energy rate
     double abs_mu;     // |mu_ij|, for the Courant condition
+    bool operator==(const PairResult&) const = default;
 };
 
 struct SymmetricPairResult {
     PairResult on_i;
     PairResult on_j;
+    bool operator==(const SymmetricPairResult&) const = default;
 };
 
 // The pieces both forms share.

@@ -14,8 +14,15 @@ TimestepCriteria::TimestepCriteria(const Particles& particles, const IntegratorC
       u_(particles.data(Field::internal_energy)), du_(particles.data(Field::internal_energy_rate)),
       integrator_(integrator), viscosity_(viscosity) {}
 
+namespace {
+// The viscous signal speed's weight in the Courant step, dt = C h / (c + 1.2 (alpha c + beta
+// max mu)) (brief, "Integration").
+constexpr double viscous_signal_weight = 1.2;
+} // namespace
+
 TimestepCriteria::Limit TimestepCriteria::of(std::size_t i) const {
-    const double signal = c_[i] + 1.2 * (viscosity_.alpha * c_[i] + viscosity_.beta * max_mu_[i]);
+    const double signal =
+        c_[i] + viscous_signal_weight * (viscosity_.alpha * c_[i] + viscosity_.beta * max_mu_[i]);
     Limit limit{integrator_.courant * h_[i] / signal, courant};
     const double magnitude = std::sqrt(ax_[i] * ax_[i] + ay_[i] * ay_[i] + az_[i] * az_[i]);
     if (magnitude > 0.0) {

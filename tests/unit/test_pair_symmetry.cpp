@@ -8,9 +8,27 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <random>
 
 namespace remora {
+
+// gtest's view of a pair result that differs: every field, at full precision (found by ADL, so
+// in the type's namespace).
+void PrintTo(const PairResult& result, std::ostream* out) {
+    out->precision(17);
+    *out << "{a = (" << result.ax << ", " << result.ay << ", " << result.az
+         << "), du = " << result.du << ", |mu| = " << result.abs_mu << "}";
+}
+
+void PrintTo(const SymmetricPairResult& result, std::ostream* out) {
+    *out << "{on_i ";
+    PrintTo(result.on_i, out);
+    *out << ", on_j ";
+    PrintTo(result.on_j, out);
+    *out << "}";
+}
+
 namespace {
 
 template <class Policy> class PairSymmetry : public ::testing::Test {};
@@ -51,9 +69,15 @@ RandomPair random_pair(std::mt19937_64& random) {
                     r};
     // Every field random, so that each scheme option below meets a general pair.
     for (HydroSide* side : {&pair.i, &pair.j})
-        *side = {0.5 + unit(random), side == &pair.i ? h_i : h_j, 0.5 + unit(random),
-                 0.5 + unit(random), 0.5 + unit(random),          0.5 + unit(random),
-                 0.5 + unit(random), 0.5 + unit(random),          0.5 + unit(random)};
+        *side = {.mass = 0.5 + unit(random),
+                 .smoothing_length = side == &pair.i ? h_i : h_j,
+                 .density = 0.5 + unit(random),
+                 .pressure = 0.5 + unit(random),
+                 .sound_speed = 0.5 + unit(random),
+                 .viscosity_factor = 0.5 + unit(random),
+                 .internal_energy = 0.5 + unit(random),
+                 .grad_h_factor = 0.5 + unit(random),
+                 .energy_density = 0.5 + unit(random)};
     return pair;
 }
 
@@ -65,13 +89,23 @@ struct PairOption {
     PairParameters parameters;
     bool grad_h;
 };
+// The study's parameters with the given changes.
+PairParameters study_with(bool signal_velocity, bool pressure_energy, double gamma,
+                          double conduction_alpha) {
+    return {
+        .viscosity = {.alpha = 1.0, .beta = 2.0, .eta2 = 0.01, .signal_velocity = signal_velocity},
+        .pressure_energy = pressure_energy,
+        .gamma = gamma,
+        .conduction_alpha = conduction_alpha};
+}
+const PairParameters study_parameters = study_with(false, false, 5.0 / 3.0, 0.0);
 const PairOption pair_options[] = {
-    {"study", {{1.0, 2.0, 0.01}}, false},
-    {"grad_h", {{1.0, 2.0, 0.01}}, true},
-    {"signal_velocity", {{1.0, 2.0, 0.01, true}}, false},
-    {"conduction", {{1.0, 2.0, 0.01}, false, 5.0 / 3.0, 1.0}, false},
-    {"pressure_energy", {{1.0, 2.0, 0.01}, true}, false},
-    {"all", {{1.0, 2.0, 0.01, true}, true, 1.4, 0.7}, true},
+    {"study", study_parameters, false},
+    {"grad_h", study_parameters, true},
+    {"signal_velocity", study_with(true, false, 5.0 / 3.0, 0.0), false},
+    {"conduction", study_with(false, false, 5.0 / 3.0, 1.0), false},
+    {"pressure_energy", study_with(false, true, 5.0 / 3.0, 0.0), false},
+    {"all", study_with(true, true, 1.4, 0.7), true},
 };
 
 TYPED_TEST(PairSymmetry, SymmetricFormMatchesOneSidedTwins) {
@@ -87,18 +121,15 @@ TYPED_TEST(PairSymmetry, SymmetricFormMatchesOneSidedTwins) {
             const PairResult on_j = interact_one_sided<TypeParam>(p.reverse, p.j, p.i, parameters);
             const SymmetricPairResult both =
                 interact_symmetric<TypeParam>(p.forward, p.i, p.j, parameters);
-            EXPECT_EQ(both.on_i.ax, on_i.ax);
-            EXPECT_EQ(both.on_i.du, on_i.du);
-            EXPECT_EQ(both.on_j.ax, on_j.ax);
-            EXPECT_EQ(both.on_j.ay, on_j.ay);
-            EXPECT_EQ(both.on_j.az, on_j.az);
-            EXPECT_EQ(both.on_j.du, on_j.du);
+            EXPECT_EQ(both, (SymmetricPairResult{on_i, on_j}));
             EXPECT_EQ(on_i.abs_mu, on_j.abs_mu);
             // Newton's third law: m_i a_i = -m_j a_j, to round-off of the two products.
             EXPECT_NEAR(p.i.mass * on_i.ax, -p.j.mass * on_j.ax,
                         1e-14 * std::abs(p.i.mass * on_i.ax));
             EXPECT_NEAR(p.i.mass * on_i.ay, -p.j.mass * on_j.ay,
                         1e-14 * std::abs(p.i.mass * on_i.ay));
+            EXPECT_NEAR(p.i.mass * on_i.az, -p.j.mass * on_j.az,
+                        1e-14 * std::abs(p.i.mass * on_i.az));
             // Energy: heating equals the work the pair force does against the relative motion.
             const double heating = p.i.mass * on_i.du + p.j.mass * on_j.du;
             const double work =
@@ -115,17 +146,13 @@ TYPED_TEST(PairSymmetry, SymmetricFormMatchesOneSidedTwins) {
 // with every switch off.
 TYPED_TEST(PairSymmetry, StudyPathMatchesTheSwitchesPath) {
     std::mt19937_64 random(5);
-    const PairParameters study{{1.0, 2.0, 0.01}};
+    const PairParameters& study = study_parameters;
     for (int trial = 0; trial < 2000; ++trial) {
         RandomPair p = random_pair(random);
         p.i.grad_h_factor = p.j.grad_h_factor = 1.0;
         const PairResult lean = interact_one_sided<TypeParam, false>(p.forward, p.i, p.j, study);
         const PairResult full = interact_one_sided<TypeParam, true>(p.forward, p.i, p.j, study);
-        EXPECT_EQ(lean.ax, full.ax);
-        EXPECT_EQ(lean.ay, full.ay);
-        EXPECT_EQ(lean.az, full.az);
-        EXPECT_EQ(lean.du, full.du);
-        EXPECT_EQ(lean.abs_mu, full.abs_mu);
+        EXPECT_EQ(lean, full);
     }
 }
 
