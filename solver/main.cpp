@@ -10,7 +10,6 @@
 #include "remora/run.hpp"
 #include "remora/spec/scene_file.hpp"
 #include "remora/spec/schema.hpp"
-#include "remora/units.hpp"
 #include "remora/version.hpp"
 
 #include <CLI/CLI.hpp>
@@ -53,10 +52,8 @@ int run_command(const std::string& scene_file, const remora::RunOptions& options
         std::printf("%s: %lld steps to t = %g%s, %lld particles, %.2f s (%.0f ns per "
                     "particle-update)\noutputs in %s\n",
                     scene.name.c_str(), result["steps"].get<long long>(),
-                    result["time"].get<double>() * (scene.units == remora::UnitSystemName::astro
-                                                        ? remora::units::internal_time_gyr
-                                                        : 1.0),
-                    scene.units == remora::UnitSystemName::astro ? " Gyr" : "",
+                    result["time"].get<double>(),
+                    (" " + result["units"]["/time"].get<std::string>()).c_str(),
                     result["particles"].get<long long>(), result["wall_time_s"].get<double>(),
                     result["ns_per_particle_update"].get<double>(), options.out.c_str());
     if (!options.quiet && result.contains("drag")) print_drag(result["drag"]);

@@ -1,6 +1,8 @@
 #pragma once
 // Progress on stderr for work longer than a few seconds: the step loop (step, t, dt and an
 // ETA), and the preparations before it (the glass, the clump), each line led by its label.
+#include "remora/io/output_units.hpp"
+
 #include <chrono>
 #include <cstdio>
 #include <optional>
@@ -19,6 +21,11 @@ struct ProgressSettings {
     // Converts internal times into the scene's units, named by time_unit.
     double time_scale = 1.0;
     std::string time_unit;
+    // Times as the run's outputs give them (io/output_units.hpp): " Gyr", or " code".
+    void show_times_as(const OutputUnits& units) {
+        time_scale = units.factor(Quantity::time);
+        time_unit = " " + std::string(units.name(Quantity::time));
+    }
     // Work shorter than quiet_start_s prints nothing; then a line every interval_s at most.
     double quiet_start_s = 3.0;
     double interval_s = 2.0;

@@ -186,13 +186,11 @@ nlohmann::json run_scene(const Scene& user_scene, const RunOptions& options) {
     measure::DragMeasurements drag(scene, simulation, directory.path());
     const ConservedTotals initial = conserved_totals(simulation.particles());
     series.write(0, 0.0, 0.0, initial);
-    const bool astro = scene.units == UnitSystemName::astro;
     ProgressSettings progress_settings;
     progress_settings.enabled = !options.quiet;
     progress_settings.t_end = scene.integrator.t_end;
     progress_settings.max_steps = scene.integrator.max_steps;
-    progress_settings.time_scale = astro ? units::internal_time_gyr : 1.0;
-    progress_settings.time_unit = astro ? " Gyr" : "";
+    progress_settings.show_times_as(output_units);
     ProgressReporter progress(progress_settings);
     double last_snapshot_time = 0.0;
     integrate(simulation, [&](const Simulation&, double dt, bool at_output_time) {

@@ -1,6 +1,7 @@
 #include "support/solver_process.hpp"
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -40,8 +41,11 @@ SolverOutcome run_solver(const std::vector<std::string>& arguments) {
         outcome.error_output.append(buffer.data(), static_cast<std::size_t>(count));
     close(pipe_ends[0]);
     int status = 0;
-    if (child > 0 && waitpid(child, &status, 0) == child && WIFEXITED(status))
+    rusage usage{};
+    if (child > 0 && wait4(child, &status, 0, &usage) == child && WIFEXITED(status)) {
         outcome.exit_code = WEXITSTATUS(status);
+        outcome.peak_resident_bytes = 1024.0 * static_cast<double>(usage.ru_maxrss); // KiB
+    }
     return outcome;
 }
 

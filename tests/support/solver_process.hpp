@@ -9,6 +9,7 @@ namespace remora::testing {
 struct SolverOutcome {
     int exit_code = -1; // -1 when the solver did not exit normally (a signal)
     std::string error_output;
+    double peak_resident_bytes = 0.0; // the kernel's account of the child (ru_maxrss)
 };
 
 // Runs the solver binary of this build with the given arguments; stdout is discarded, stderr

@@ -11,10 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include <stdlib.h>
 
 #include <filesystem>
 #include <fstream>
@@ -152,36 +149,19 @@ TEST(MemoryLimit, TheRequestedLimitAppliesWhenItIsTheSmallest) {
     EXPECT_NE(machine.source, "--memory-limit");
 }
 
-// The peak resident memory of a solver run, in bytes, from the kernel's account of the child
-// (ru_maxrss, KiB); -1 when it did not finish with exit code 0.
+// The peak resident memory of a solver run, in bytes; -1 when it did not finish with exit
+// code 0. The glass cache is the test's own, so that the runs make their glasses alike.
 double peak_resident_bytes(const std::vector<std::string>& arguments, const fs::path& glass) {
-    std::vector<std::string> words = {REMORA_SOLVER_BINARY};
-    words.insert(words.end(), arguments.begin(), arguments.end());
-    std::vector<char*> argv;
-    for (std::string& word : words)
-        argv.push_back(word.data());
-    argv.push_back(nullptr);
-    const pid_t child = fork();
-    if (child == 0) {
-        setenv("REMORA_GLASS_CACHE", glass.c_str(), 1);
-        const int null_device = open("/dev/null", O_WRONLY);
-        dup2(null_device, STDOUT_FILENO);
-        dup2(null_device, STDERR_FILENO);
-        execv(argv[0], argv.data());
-        _exit(127);
-    }
-    int status = 0;
-    rusage usage{};
-    if (child < 0 || wait4(child, &status, 0, &usage) != child || !WIFEXITED(status) ||
-        WEXITSTATUS(status) != 0)
-        return -1.0;
-    return 1024.0 * static_cast<double>(usage.ru_maxrss);
+    setenv("REMORA_GLASS_CACHE", glass.c_str(), 1);
+    const remora::testing::SolverOutcome outcome = remora::testing::run_solver(arguments);
+    unsetenv("REMORA_GLASS_CACHE");
+    return outcome.exit_code == 0 ? outcome.peak_resident_bytes : -1.0;
 }
 
 // The estimate against the peak resident memory of the small drag scene with its medium grown
 // to 20000 particles (so that the particles, not the binary, fill the memory) and its glass,
 // clump relaxation and run cut to a few steps, less the binary's baseline (the peak of the
-// tiny 512-particle scene). Measured on 2026-12-20, one thread: peak 103.2 MiB, baseline
+// tiny 512-particle scene). Measured on 2026-12-18, one thread: peak 103.2 MiB, baseline
 // 17.8 MiB, estimate 87.5 MiB, a ratio of 1.02 (0.97 with two threads); the sod, sedov and noh
 // scenes cut to 3 steps gave 1.08, 1.04 and 0.96, 20000- and 100000-particle boxes 1.02 to 1.14.
 // The bounds allow for the allocator and for the pairs a particular particle set holds.

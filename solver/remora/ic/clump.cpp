@@ -193,13 +193,11 @@ RelaxedClump make_clump(const Scene& scene, const ClumpConfig& clump, double mea
     const double internal_energy = units::internal_energy_from_temperature(
         clump.temperature, mean_molecular_weight, scene.eos.gamma);
     const Scene isolated = clump_relaxation_scene(scene, clump);
-    const bool astro = scene.units == UnitSystemName::astro;
     ProgressSettings progress_settings;
     progress_settings.enabled = show_progress;
     progress_settings.label = "clump: relaxation";
     progress_settings.t_end = clump.relaxation_time;
-    progress_settings.time_scale = astro ? units::internal_time_gyr : 1.0;
-    progress_settings.time_unit = astro ? " Gyr" : "";
+    progress_settings.show_times_as(OutputUnits(scene.units));
     ProgressReporter progress(progress_settings);
     Simulation simulation(isolated, random_sphere(clump, internal_energy));
     const double damping_time = damping_time_fraction * clump.relaxation_time;
