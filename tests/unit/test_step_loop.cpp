@@ -17,16 +17,17 @@ std::atomic<long> allocations{0};
 
 // Every allocation of this test executable is counted; nothing else changes. Not under
 // AddressSanitizer, which replaces operator new itself (and reports a mismatch when code
-// allocates through one and frees through the other).
+// allocates through one and frees through the other). Not inlined: GCC would then see free()
+// of a pointer from operator new at each inlined call and warn (-Wmismatched-new-delete).
 #ifndef __SANITIZE_ADDRESS__
 #define REMORA_COUNTS_ALLOCATIONS
-void* operator new(std::size_t size) {
+[[gnu::noinline]] void* operator new(std::size_t size) {
     allocations.fetch_add(1, std::memory_order_relaxed);
     if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
     throw std::bad_alloc();
 }
-void operator delete(void* memory) noexcept { std::free(memory); }
-void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
+[[gnu::noinline]] void operator delete(void* memory) noexcept { std::free(memory); }
+[[gnu::noinline]] void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
 #endif
 
 namespace remora {
