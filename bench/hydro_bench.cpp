@@ -5,7 +5,7 @@
 // Verlet lists are rebuilt as often as the motion needs. A skin of 0 makes every step a cell
 // search, for comparison.
 #include "remora/ic/regions.hpp"
-#include "remora/simulation.hpp"
+#include "remora/integrate/simulation.hpp"
 
 #include <benchmark/benchmark.h>
 #include <omp.h>

@@ -5,7 +5,7 @@ target_include_directories(remora_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(remora_campaign PRIVATE
   REMORA_CAMPAIGN_SPECS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/specs"
   REMORA_CAMPAIGN_TEMPLATES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/templates")
-target_link_libraries(remora_campaign PUBLIC remora_solver SQLite::SQLite3)
+target_link_libraries(remora_campaign PUBLIC remora_spec remora_files SQLite::SQLite3)
 
 add_executable(campaign main.cpp)
 target_link_libraries(campaign PRIVATE remora_campaign CLI11::CLI11)

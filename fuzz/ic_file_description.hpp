@@ -6,7 +6,7 @@
 // valid one, and FuzzedDataProvider answers 0 once the input is used up, so the empty input
 // describes a valid one-particle file and a short input damages one thing in an otherwise valid
 // file.
-#include "remora/box.hpp"
+#include "remora/core/box.hpp"
 
 #include <fuzzer/FuzzedDataProvider.h>
 

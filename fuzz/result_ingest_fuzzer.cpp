@@ -8,7 +8,7 @@
 // or rejected with the store's error and nothing of the run in the database. PRAGMA
 // integrity_check must say "ok" after every input. Anything else aborts, so libFuzzer reports it.
 #include "fuzz_scratch.hpp"
-#include "remora/io/output_directory.hpp"
+#include "remora/files/output_directory.hpp"
 #include "remora_campaign/run_record.hpp"
 #include "remora_campaign/store.hpp"
 

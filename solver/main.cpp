@@ -4,10 +4,10 @@
 // Exit codes: 0 done, 2 bad input (spec, files, output directory, a scene whose estimated
 // memory exceeds the memory available), 3 numerical failure, 1 anything else (out of memory
 // among them, said so).
-#include "remora/health.hpp"
+#include "remora/app/memory_estimate.hpp"
+#include "remora/app/run.hpp"
+#include "remora/core/health.hpp"
 #include "remora/ic/export_initial_conditions.hpp"
-#include "remora/memory_estimate.hpp"
-#include "remora/run.hpp"
 #include "remora/spec/scene_file.hpp"
 #include "remora/spec/schema.hpp"
 #include "remora/version.hpp"

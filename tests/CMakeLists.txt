@@ -56,3 +56,8 @@ add_test(NAME snapshot_loads_in_yt
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/snapshot_yt.sh $<TARGET_FILE:solver>
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(snapshot_loads_in_yt PROPERTIES LABELS unit)
+# The folders of solver/remora/ include only the layers below them (issue 19).
+add_test(NAME include_layers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/include_layers.py
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(include_layers PROPERTIES LABELS unit)

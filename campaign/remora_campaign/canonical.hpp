@@ -1,7 +1,7 @@
 #pragma once
 // A job's identity: the resolved scene written in one canonical text, then hashed. Two scenes
 // that mean the same thing must give the same job id however their JSON was formatted.
-#include "remora/io/sha256.hpp"
+#include "remora/files/sha256.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -10,7 +10,7 @@
 
 namespace remora::campaign {
 
-// SHA-256 of the bytes of data, as 64 lowercase hex digits (remora/io/sha256.hpp).
+// SHA-256 of the bytes of data, as 64 lowercase hex digits (remora/files/sha256.hpp).
 using remora::sha256_hex;
 
 // The canonical text of a JSON value:

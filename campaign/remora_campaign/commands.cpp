@@ -1,6 +1,6 @@
 #include "remora_campaign/commands.hpp"
 
-#include "remora/io/output_directory.hpp"
+#include "remora/files/output_directory.hpp"
 #include "remora/spec/schema.hpp"
 #include "remora_campaign/campaign_spec.hpp"
 #include "remora_campaign/job_directory.hpp"

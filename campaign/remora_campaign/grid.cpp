@@ -1,7 +1,7 @@
 #include "remora_campaign/grid.hpp"
 
-#include "remora/eos.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/ideal_gas.hpp"
+#include "remora/spec/units.hpp"
 
 #include <cmath>
 #include <cstdint>

@@ -1,6 +1,6 @@
 #include "remora_campaign/job_directory.hpp"
 
-#include "remora/io/output_directory.hpp"
+#include "remora/files/output_directory.hpp"
 
 #include <fstream>
 #include <sstream>

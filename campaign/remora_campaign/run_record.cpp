@@ -1,7 +1,7 @@
 #include "remora_campaign/run_record.hpp"
 
-#include "remora/io/output_directory.hpp"
-#include "remora/io/output_units.hpp"
+#include "remora/files/output_directory.hpp"
+#include "remora/spec/output_units.hpp"
 #include "remora/spec/schema.hpp"
 #include "remora_campaign/canonical.hpp"
 

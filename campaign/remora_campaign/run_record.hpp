@@ -39,7 +39,7 @@ RunRecord read_run_record(const std::filesystem::path& run_directory,
 
 // How the files a manifest lists differ from those of another manifest ("result.json changed",
 // "snapshot_0000.hdf5 missing", "notes.txt not in the manifest"); empty when they agree.
-// Manifests are "DIGEST  PATH" lines (remora/io/output_directory.hpp).
+// Manifests are "DIGEST  PATH" lines (remora/files/output_directory.hpp).
 std::vector<std::string> manifest_differences(const std::string& recorded,
                                               const std::string& found);
 

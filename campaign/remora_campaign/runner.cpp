@@ -1,6 +1,6 @@
 #include "remora_campaign/runner.hpp"
 
-#include "remora/io/output_directory.hpp"
+#include "remora/files/output_directory.hpp"
 #include "remora_campaign/process_identity.hpp"
 
 #include <cerrno>

@@ -98,7 +98,7 @@ ALTER TABLE results ADD COLUMN damage TEXT;
 
 // Version 3 (issue 18). What every measured column holds and in which unit, and the two
 // tables in astro units with the unit in each column's name. A column holds what its run wrote:
-// the scene's output units (remora/io/output_units.hpp: Gyr, Mpc, km/s, dyn for an astro scene;
+// the scene's output units (remora/spec/output_units.hpp: Gyr, Mpc, km/s, dyn for an astro scene;
 // "code" for a code-unit one), or, for a record without "units" (a solver before issue 18),
 // internal units, which series_astro converts: time by 1 Mpc / (km/s) = 977.79222168 Gyr and
 // force by 1e10 Msun km/s per that time = 6.4441923937e28 dyn (a test checks both against

@@ -5,7 +5,7 @@
 // refused, and damage after the ingest is listed by `campaign verify` and never served
 // silently. The jobs are the tiny test scene (or one smoke job), a fraction of a second each.
 #include "campaign_process.hpp"
-#include "remora/io/sha256.hpp"
+#include "remora/files/sha256.hpp"
 #include "support/solver_process.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-#include "remora/io/output_units.hpp"
+#include "remora/spec/output_units.hpp"
 #include "remora_campaign/canonical.hpp"
 #include "remora_campaign/store.hpp"
 

@@ -4,10 +4,10 @@
 // in Mpc); a clump from elsewhere is placed, moved and heated as the scene says.
 #include "remora/ic/export_initial_conditions.hpp"
 #include "remora/ic/initial_conditions.hpp"
+#include "remora/integrate/simulation.hpp"
 #include "remora/measure/clump_tracker.hpp"
-#include "remora/simulation.hpp"
 #include "remora/spec/scene_file.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/units.hpp"
 
 #include "support/scenes.hpp"
 

@@ -4,10 +4,10 @@
 // drag_constant_velocity.json's (the clump_profile campaign's) with its full 3 Gyr relaxation,
 // which takes about 15 steps.
 #include "remora/ic/clump.hpp"
-#include "remora/run.hpp"
-#include "remora/simulation.hpp"
+#include "remora/integrate/simulation.hpp"
+#include "remora/integrate/step_loop.hpp"
 #include "remora/spec/scene_file.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/units.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,15 +1,15 @@
 // The drag experiment's pieces (issue 3), at reduced resolution so that each runs in seconds:
 // the glass, the constant-velocity forcing against momentum conservation, the isolated clump,
 // and hard cases that must run without numerical failure.
-#include "remora/diagnostics.hpp"
 #include "remora/ic/clump.hpp"
 #include "remora/ic/drag_scene.hpp"
 #include "remora/ic/glass.hpp"
 #include "remora/ic/initial_conditions.hpp"
+#include "remora/integrate/step_loop.hpp"
 #include "remora/measure/clump_tracker.hpp"
-#include "remora/run.hpp"
+#include "remora/measure/diagnostics.hpp"
 #include "remora/spec/scene_file.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/units.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,11 +2,11 @@
 // clump.temperature, so that its particles agree with the sound speed and Mach number the
 // measurements take from the spec; the result's initial_conditions record says so and keeps
 // the file's own temperature.
+#include "remora/app/run.hpp"
 #include "remora/ic/export_initial_conditions.hpp"
 #include "remora/ic/initial_conditions.hpp"
-#include "remora/run.hpp"
 #include "remora/spec/scene_file.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/units.hpp"
 
 #include "support/scenes.hpp"
 

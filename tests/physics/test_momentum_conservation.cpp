@@ -1,7 +1,7 @@
 // Total momentum is conserved to round-off under every symmetrisation (brief: each choice
 // keeps F_ij = -F_ji), in a random hot box with unequal masses and varied smoothing lengths.
-#include "remora/diagnostics.hpp"
-#include "remora/simulation.hpp"
+#include "remora/integrate/simulation.hpp"
+#include "remora/measure/diagnostics.hpp"
 #include "support/scenes.hpp"
 #include "support/scheme_variants.hpp"
 

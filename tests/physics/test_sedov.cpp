@@ -3,9 +3,9 @@
 // individual time steps (the blast's hot centre takes steps ~16 times shorter than the cold
 // gas around it: the case the Saitoh-Makino limiter was made for).
 #include "remora/analytic/sedov.hpp"
-#include "remora/diagnostics.hpp"
 #include "remora/ic/initial_conditions.hpp"
-#include "remora/run.hpp"
+#include "remora/integrate/step_loop.hpp"
+#include "remora/measure/diagnostics.hpp"
 #include "remora/spec/scene_file.hpp"
 #include "support/scheme_variants.hpp"
 

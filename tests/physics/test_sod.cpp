@@ -3,11 +3,11 @@
 // from our own convergence run, errors that fall with resolution, and total energy conserved;
 // with global and with individual time steps, to the same tolerances.
 #include "remora/analytic/riemann.hpp"
-#include "remora/diagnostics.hpp"
-#include "remora/eos.hpp"
 #include "remora/ic/initial_conditions.hpp"
+#include "remora/integrate/step_loop.hpp"
+#include "remora/measure/diagnostics.hpp"
 #include "remora/measure/shock_tube_errors.hpp"
-#include "remora/run.hpp"
+#include "remora/spec/ideal_gas.hpp"
 #include "remora/spec/scene_file.hpp"
 #include "support/scheme_variants.hpp"
 

@@ -9,7 +9,7 @@
 // The scene is drag-like: hot gas at random positions in a periodic box and a cold, dense clump
 // straddling two faces of the box, whose particles sit at the h floor while they fall inside the
 // hot particles' 2h. That is where the smoothing-length rules and the symmetrisations differ.
-#include "remora/simulation.hpp"
+#include "remora/integrate/simulation.hpp"
 #include "remora/spec/scene_file.hpp"
 #include "support/scenes.hpp"
 

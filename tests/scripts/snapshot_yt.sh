@@ -23,7 +23,7 @@ import yt
 
 yt.set_log_level(40)
 drag_run, code_run = sys.argv[1:]
-GRAMS_PER_MSUN = 1.98847e33  # remora's (solver/remora/units.hpp)
+GRAMS_PER_MSUN = 1.98847e33  # remora's (solver/remora/spec/units.hpp)
 
 
 def close(actual, expected, tolerance, what):

@@ -1,6 +1,6 @@
 #pragma once
 // Scenes and particle sets that several tests build.
-#include "remora/particles.hpp"
+#include "remora/core/particles.hpp"
 #include "remora/spec/scene.hpp"
 
 #include <cstdint>

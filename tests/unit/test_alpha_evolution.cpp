@@ -1,7 +1,7 @@
 // The time-dependent alpha (viscosity.alpha_evolution = cullen_dehnen, density.hpp): it starts
 // at its minimum, jumps to alpha_loc when the flow starts to converge faster, and decays back
 // towards the minimum on tau = h / (decay c) once the convergence stops growing.
-#include "remora/density.hpp"
+#include "remora/sph/density.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,10 +4,10 @@
 // output directory. Each case starts from a valid snapshot written by the project's own writer
 // and damages one thing in it with the HDF5 C API or by cutting the file short.
 #include "remora/ic/initial_conditions.hpp"
+#include "remora/integrate/simulation.hpp"
 #include "remora/io/hdf5_file.hpp"
 #include "remora/io/initial_conditions_file.hpp"
 #include "remora/io/snapshot.hpp"
-#include "remora/simulation.hpp"
 #include "remora/spec/scene_file.hpp"
 #include "support/solver_process.hpp"
 

@@ -1,10 +1,10 @@
 // The Balsara switch f = |div v| / (|div v| + |curl v| + 1e-4 c/h): near 0 in a pure shear,
 // near 1 in a pure compression, so that it keeps viscosity in shocks and removes it in shear.
-#include "remora/density.hpp"
-#include "remora/eos.hpp"
 #include "remora/ic/regions.hpp"
-#include "remora/simulation.hpp"
-#include "remora/smoothing_length.hpp"
+#include "remora/integrate/simulation.hpp"
+#include "remora/sph/density.hpp"
+#include "remora/sph/equation_of_state.hpp"
+#include "remora/sph/smoothing_length.hpp"
 #include "support/scenes.hpp"
 
 #include <gtest/gtest.h>

@@ -1,12 +1,12 @@
 // A scene can start from an HDF5 file in the GADGET/SWIFT layout: a snapshot of one run,
 // read back as the initial conditions of another, continues the same evolution.
 #include "remora/ic/initial_conditions.hpp"
+#include "remora/integrate/simulation.hpp"
 #include "remora/io/hdf5_file.hpp"
 #include "remora/io/initial_conditions_file.hpp"
 #include "remora/io/snapshot.hpp"
-#include "remora/run.hpp"
 #include "remora/spec/scene_file.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/units.hpp"
 
 #include <gtest/gtest.h>
 

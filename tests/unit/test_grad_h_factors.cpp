@@ -1,10 +1,10 @@
 // The grad-h factors f_i = [1 + h_i/(3 sigma_i) d sigma_i/dh_i]^-1 (Springel & Hernquist 2002)
 // against a central difference of sigma_i(h) summed by brute force, under both h rules, in a
 // random box with unequal masses; and f = 1 at the h floor.
-#include "remora/density.hpp"
-#include "remora/kernel.hpp"
-#include "remora/simulation.hpp"
-#include "remora/smoothing_length.hpp"
+#include "remora/core/kernel.hpp"
+#include "remora/integrate/simulation.hpp"
+#include "remora/sph/density.hpp"
+#include "remora/sph/smoothing_length.hpp"
 #include "support/scenes.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // The M4 cubic spline: normalisation, compact support, continuity and its derivatives
 // against finite differences.
-#include "remora/kernel.hpp"
+#include "remora/core/kernel.hpp"
 
 #include <gtest/gtest.h>
 

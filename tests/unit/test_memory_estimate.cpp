@@ -1,10 +1,10 @@
 // The memory estimate a scene is refused by (issue 18, defect 10): its particle counts come
 // from the scene without making the particles, its parts follow the scene's switches, and it
 // is honest, within a stated factor of what a real run of the solver holds at its peak.
+#include "remora/app/memory_estimate.hpp"
 #include "remora/ic/regions.hpp"
-#include "remora/memory_estimate.hpp"
 #include "remora/spec/scene_file.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/units.hpp"
 #include "support/sanitizer.hpp"
 #include "support/solver_process.hpp"
 

@@ -3,9 +3,9 @@
 // pairs; on a lattice, where whole shells tie, h lands exactly on a shell; on the Verlet list
 // of later steps as on the first cell search; and next to a dense clump, where the kernel-
 // weighted count gives another h.
-#include "remora/kernel.hpp"
-#include "remora/simulation.hpp"
-#include "remora/smoothing_length.hpp"
+#include "remora/core/kernel.hpp"
+#include "remora/integrate/simulation.hpp"
+#include "remora/sph/smoothing_length.hpp"
 #include "support/scenes.hpp"
 
 #include <gtest/gtest.h>

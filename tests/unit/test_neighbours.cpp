@@ -1,9 +1,9 @@
 // The neighbour search against brute force over a parameter grid (particle count, smoothing
 // length spread, periodic or open), in the style of Cornerstone's findneighbors test; and the
 // Verlet list, whose reused pairs must equal brute force whenever covers() accepts them.
-#include "remora/neighbours.hpp"
-#include "remora/smoothing_length.hpp"
-#include "remora/verlet_list.hpp"
+#include "remora/core/neighbours.hpp"
+#include "remora/core/verlet_list.hpp"
+#include "remora/sph/smoothing_length.hpp"
 
 #include <gtest/gtest.h>
 

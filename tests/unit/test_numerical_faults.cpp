@@ -3,10 +3,10 @@
 // iteration that does not converge. Each fault is injected into the tiny scene, and the
 // NumericalError must name the particle where it arose, the step and the quantity. Through the
 // solver binary such a run exits with code 3 and writes nothing (README, "Outputs").
-#include "remora/health.hpp"
+#include "remora/core/health.hpp"
 #include "remora/ic/initial_conditions.hpp"
-#include "remora/run.hpp"
-#include "remora/simulation.hpp"
+#include "remora/integrate/simulation.hpp"
+#include "remora/integrate/step_loop.hpp"
 #include "remora/spec/scene_file.hpp"
 #include "support/solver_process.hpp"
 

@@ -2,8 +2,8 @@
 // are named with theirs (time_gyr, forcing_fx_dyn) and result.json lists the unit of each
 // dimensional field under "units". An astro scene's outputs are in its own units, not the
 // solver's internal ones (a 0.3 Gyr flight is written 0.3, not 0.000307).
-#include "remora/io/output_units.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/output_units.hpp"
+#include "remora/spec/units.hpp"
 #include "support/solver_process.hpp"
 
 #include <gtest/gtest.h>

@@ -2,8 +2,8 @@
 // option, the symmetric form agrees bit for bit with two one-sided calls, F_ij = -F_ji, and
 // the pair's energy exchange balances its work: m_i du_i + m_j du_j = -(m_i a_i . v_i +
 // m_j a_j . v_j) (conduction moves energy between the two and cancels in the sum).
-#include "remora/hydro_forces_kern.hpp"
-#include "remora/symmetrisation.hpp"
+#include "remora/sph/hydro_forces_kern.hpp"
+#include "remora/sph/symmetrisation.hpp"
 
 #include <gtest/gtest.h>
 

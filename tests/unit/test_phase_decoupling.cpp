@@ -1,9 +1,9 @@
 // Pearce et al. (1999) phase decoupling in the density sum, and the clump's temperature floor:
 // a hot particle leaves its cold neighbours out, a cold particle keeps every neighbour; the
 // floor resets gas below its ceiling and leaves hotter gas alone.
-#include "remora/density.hpp"
-#include "remora/kernel.hpp"
-#include "remora/thermal_floor.hpp"
+#include "remora/core/kernel.hpp"
+#include "remora/sph/density.hpp"
+#include "remora/sph/thermal_floor.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Progress lines (issue 18, defect 11): the preparations before the first step (the glass, the
 // clump) report as the step loop does, each line led by its label and giving the steps done
 // and their bound; disabled (--quiet) nothing is printed.
-#include "remora/progress.hpp"
+#include "remora/io/progress.hpp"
 
 #include <gtest/gtest.h>
 

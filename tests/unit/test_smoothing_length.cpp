@@ -2,10 +2,10 @@
 // the target count to the stated tolerance, respects the floor, and a bounded iteration that
 // cannot converge stops with a message naming the particle. The study's neighbour_count rule
 // has its own tests (test_neighbour_count_rule.cpp).
-#include "remora/health.hpp"
-#include "remora/kernel.hpp"
-#include "remora/simulation.hpp"
-#include "remora/smoothing_length.hpp"
+#include "remora/core/health.hpp"
+#include "remora/core/kernel.hpp"
+#include "remora/integrate/simulation.hpp"
+#include "remora/sph/smoothing_length.hpp"
 #include "support/scenes.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 #include "remora/io/hdf5_file.hpp"
 #include "remora/io/initial_conditions_file.hpp"
 #include "remora/io/snapshot.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/units.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>

@@ -1,6 +1,6 @@
 // The step loop: reusing Verlet lists changes a run only by the rounding of another summation
 // order, and once its buffers are sized a step allocates nothing.
-#include "remora/simulation.hpp"
+#include "remora/integrate/simulation.hpp"
 #include "support/scenes.hpp"
 
 #include <gtest/gtest.h>
@@ -26,8 +26,12 @@ std::atomic<long> allocations{0};
     if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
     throw std::bad_alloc();
 }
-[[gnu::noinline]] void operator delete(void* memory) noexcept { std::free(memory); }
-[[gnu::noinline]] void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
+[[gnu::noinline]] void operator delete(void* memory) noexcept {
+    std::free(memory);
+}
+[[gnu::noinline]] void operator delete(void* memory, std::size_t) noexcept {
+    std::free(memory);
+}
 #endif
 
 namespace remora {

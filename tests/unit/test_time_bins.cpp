@@ -1,9 +1,9 @@
 // Individual time steps: the power-of-two bins (time_bins.hpp) and the Saitoh-Makino limiter
 // that assigns them (step_assignment.hpp).
-#include "remora/active_set.hpp"
-#include "remora/health.hpp"
-#include "remora/step_assignment.hpp"
-#include "remora/time_bins.hpp"
+#include "remora/core/active_set.hpp"
+#include "remora/core/health.hpp"
+#include "remora/integrate/step_assignment.hpp"
+#include "remora/integrate/time_bins.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,9 +2,9 @@
 // Direct O(M^2) gravity among a subset of the particles (for example an isolated clump of
 // about a hundred), with minimum-image separations when the box is periodic: the subset must
 // span less than half the box for each pair to meet its nearest image only.
-#include "remora/box.hpp"
+#include "remora/core/box.hpp"
+#include "remora/core/particles.hpp"
 #include "remora/gravity/softening.hpp"
-#include "remora/particles.hpp"
 
 #include <cstdint>
 #include <vector>

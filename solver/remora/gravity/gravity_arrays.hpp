@@ -1,6 +1,6 @@
 #pragma once
 // What every gravity solver reads and writes of the particles.
-#include "remora/particles.hpp"
+#include "remora/core/particles.hpp"
 
 namespace remora::gravity {
 

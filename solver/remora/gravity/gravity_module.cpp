@@ -1,6 +1,6 @@
 #include "remora/gravity/gravity_module.hpp"
 
-#include "remora/units.hpp"
+#include "remora/spec/units.hpp"
 
 #include <stdexcept>
 

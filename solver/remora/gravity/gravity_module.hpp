@@ -3,11 +3,11 @@
 // direct softened self-gravity among the clump particles (phase 1; every particle when the
 // scene has no phases, as in the clump's isolated relaxation); periodic is all particles by
 // PM + PP.
-#include "remora/active_set.hpp"
-#include "remora/box.hpp"
+#include "remora/core/active_set.hpp"
+#include "remora/core/box.hpp"
+#include "remora/core/particles.hpp"
 #include "remora/gravity/direct_gravity.hpp"
 #include "remora/gravity/periodic_gravity.hpp"
-#include "remora/particles.hpp"
 #include "remora/spec/scene.hpp"
 
 #include <memory>

@@ -11,10 +11,10 @@
 // sum, so that the total pair force is the spline-softened one even when h_s is not small
 // compared with r_s; the cut-off is widened to h_s if that is larger. The k = 0 mode is zero:
 // each particle also feels a uniform background of the opposite mean density.
-#include "remora/box.hpp"
+#include "remora/core/box.hpp"
+#include "remora/core/neighbours.hpp"
+#include "remora/core/particles.hpp"
 #include "remora/gravity/softening.hpp"
-#include "remora/neighbours.hpp"
-#include "remora/particles.hpp"
 
 #include <array>
 #include <memory>

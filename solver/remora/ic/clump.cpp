@@ -1,10 +1,10 @@
 #include "remora/ic/clump.hpp"
 
 #include "remora/gravity/softening.hpp"
-#include "remora/progress.hpp"
-#include "remora/run.hpp"
-#include "remora/simulation.hpp"
-#include "remora/units.hpp"
+#include "remora/integrate/simulation.hpp"
+#include "remora/integrate/step_loop.hpp"
+#include "remora/io/progress.hpp"
+#include "remora/spec/units.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -9,7 +9,7 @@
 // (the study's Eq. 14 clump, relaxed under that law at the softening's length, ends with more
 // than twice the compact half-mass radius) and only its core is flatter. Its record gives how
 // near the run's Eq. 14 law, at gravity.repulsion_scale, holds that sphere in balance.
-#include "remora/particles.hpp"
+#include "remora/core/particles.hpp"
 #include "remora/spec/scene.hpp"
 
 #include <optional>

@@ -1,7 +1,7 @@
 #include "remora/ic/drag_scene.hpp"
 
 #include "remora/ic/phase_file.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/units.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -10,9 +10,9 @@
 // Overlap rule: a medium particle is removed when it lies closer to the clump's centre of
 // mass than the clump's outermost particle. The clump then sits in a cavity no larger than
 // itself; for the study's setup this removes about one particle.
+#include "remora/core/particles.hpp"
 #include "remora/ic/clump.hpp"
 #include "remora/ic/glass.hpp"
-#include "remora/particles.hpp"
 #include "remora/spec/scene.hpp"
 
 #include <nlohmann/json.hpp>

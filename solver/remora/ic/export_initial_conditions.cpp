@@ -1,9 +1,9 @@
 #include "remora/ic/export_initial_conditions.hpp"
 
 #include "remora/ic/initial_conditions.hpp"
+#include "remora/integrate/simulation.hpp"
 #include "remora/io/snapshot.hpp"
-#include "remora/simulation.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/units.hpp"
 
 #include <algorithm>
 #include <numeric>

@@ -1,10 +1,10 @@
 #include "remora/ic/glass.hpp"
 
-#include "remora/diagnostics.hpp"
+#include "remora/integrate/simulation.hpp"
 #include "remora/io/initial_conditions_file.hpp"
+#include "remora/io/progress.hpp"
 #include "remora/io/snapshot.hpp"
-#include "remora/progress.hpp"
-#include "remora/simulation.hpp"
+#include "remora/measure/diagnostics.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -4,7 +4,7 @@
 #include "remora/ic/regions.hpp"
 #include "remora/io/initial_conditions_file.hpp"
 #include "remora/spec/schema.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/units.hpp"
 
 namespace remora {
 

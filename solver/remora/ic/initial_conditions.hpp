@@ -1,7 +1,7 @@
 #pragma once
 // The one entry point for a scene's initial particles: a generator named in the scene, or an
 // HDF5 file in the GADGET/SWIFT layout.
-#include "remora/particles.hpp"
+#include "remora/core/particles.hpp"
 #include "remora/spec/scene.hpp"
 
 #include <nlohmann/json.hpp>

@@ -2,7 +2,7 @@
 
 #include "remora/io/initial_conditions_file.hpp"
 #include "remora/spec/schema.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/units.hpp"
 
 #include <stdexcept>
 

@@ -3,7 +3,7 @@
 // (io/initial_conditions_file.hpp), such as `solver ic export` writes: converted to the scene's
 // internal units through the file's Units group, with internal energies from a Temperature
 // dataset where the file has no InternalEnergy.
-#include "remora/particles.hpp"
+#include "remora/core/particles.hpp"
 #include "remora/spec/scene.hpp"
 
 #include <filesystem>

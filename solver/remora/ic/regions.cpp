@@ -1,6 +1,6 @@
 #include "remora/ic/regions.hpp"
 
-#include "remora/kernel.hpp"
+#include "remora/core/kernel.hpp"
 #include "remora/spec/schema.hpp"
 
 #include <cmath>

@@ -2,7 +2,7 @@
 // Initial conditions from regions of uniform gas: a lattice or random arrangement filling a
 // box or a sphere, with a density, a thermal state and a velocity field; optionally a point
 // energy injection (the Sedov blast).
-#include "remora/particles.hpp"
+#include "remora/core/particles.hpp"
 #include "remora/spec/scene.hpp"
 
 namespace remora {

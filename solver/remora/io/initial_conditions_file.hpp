@@ -2,9 +2,9 @@
 // Initial conditions from an HDF5 file in the GADGET/SWIFT layout, as written by write_snapshot
 // or by the usual IC generators. Anything the solver could not run on is rejected up front,
 // with a message that names the file, the dataset and the first offending particle.
-#include "remora/box.hpp"
-#include "remora/io/units.hpp"
-#include "remora/particles.hpp"
+#include "remora/core/box.hpp"
+#include "remora/core/particles.hpp"
+#include "remora/spec/unit_system.hpp"
 
 #include <filesystem>
 #include <functional>

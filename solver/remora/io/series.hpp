@@ -1,8 +1,8 @@
 #pragma once
 // The time series: one CSV row of conserved totals per step, in the output units, each
 // column named with its unit (time_gyr, total_energy_erg).
-#include "remora/diagnostics.hpp"
-#include "remora/io/output_units.hpp"
+#include "remora/measure/diagnostics.hpp"
+#include "remora/spec/output_units.hpp"
 
 #include <filesystem>
 #include <fstream>

@@ -1,7 +1,7 @@
 #include "remora/io/snapshot.hpp"
 
 #include "remora/io/hdf5_file.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/units.hpp"
 
 #include <array>
 #include <cmath>

@@ -1,9 +1,9 @@
 #pragma once
 // Snapshots in the GADGET/SWIFT HDF5 layout (groups Header, Units and PartType0), so that h5py
 // and yt's GADGET and SWIFT front ends read them without a custom loader.
-#include "remora/box.hpp"
-#include "remora/io/units.hpp"
-#include "remora/particles.hpp"
+#include "remora/core/box.hpp"
+#include "remora/core/particles.hpp"
+#include "remora/spec/unit_system.hpp"
 
 #include <filesystem>
 #include <string>

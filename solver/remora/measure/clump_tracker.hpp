@@ -1,9 +1,9 @@
 #pragma once
 // Per-step measurements of a drag scene: the clump's centre of mass, its velocity relative to
 // the hot gas's bulk velocity, the forcing force, and the mean smoothing length of each phase.
-#include "remora/box.hpp"
-#include "remora/io/output_units.hpp"
-#include "remora/particles.hpp"
+#include "remora/core/box.hpp"
+#include "remora/core/particles.hpp"
+#include "remora/spec/output_units.hpp"
 #include "remora/spec/scene.hpp"
 
 #include <filesystem>

@@ -1,8 +1,8 @@
 #include "remora/measure/drag_measurements.hpp"
 
-#include "remora/eos.hpp"
 #include "remora/measure/drag_summary.hpp"
-#include "remora/units.hpp"
+#include "remora/spec/ideal_gas.hpp"
+#include "remora/spec/units.hpp"
 
 #include <algorithm>
 

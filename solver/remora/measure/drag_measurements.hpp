@@ -2,9 +2,9 @@
 // A drag scene's measurements, switched on by its phase field: the clump series (clump.csv),
 // remoras (remora_path.csv) and the radial distribution (radial.csv) while running, the drag
 // record at the end.
+#include "remora/integrate/simulation.hpp"
 #include "remora/measure/clump_tracker.hpp"
 #include "remora/measure/remoras.hpp"
-#include "remora/simulation.hpp"
 
 #include <nlohmann/json.hpp>
 

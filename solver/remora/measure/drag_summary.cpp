@@ -2,7 +2,7 @@
 
 #include "remora/measure/drag_fit.hpp"
 #include "remora/measure/force_average.hpp"
-#include "remora/symmetrisation.hpp"
+#include "remora/sph/symmetrisation.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -19,7 +19,7 @@
 namespace remora::measure {
 
 // scene in internal units; gas_density and hot_sound_speed internal. The record is in internal
-// units too: express_in_output_units (io/output_units.hpp) converts the whole result once.
+// units too: express_in_output_units (spec/output_units.hpp) converts the whole result once.
 nlohmann::json summarise_drag(const std::vector<ClumpSample>& samples, const Scene& scene,
                               double gas_density, double hot_sound_speed);
 

@@ -15,9 +15,9 @@
 // Also the radial distribution of hot particles about the clump's centre: the pair count
 // in 2.5 kpc shells out to 0.5 Mpc, normalised by the count a uniform medium would give, and
 // accumulated over the steps after the transient.
-#include "remora/box.hpp"
+#include "remora/core/box.hpp"
+#include "remora/core/particles.hpp"
 #include "remora/measure/clump_tracker.hpp"
-#include "remora/particles.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -1,7 +1,7 @@
 #include "remora/measure/shock_tube_errors.hpp"
 
 #include "remora/analytic/riemann.hpp"
-#include "remora/eos.hpp"
+#include "remora/spec/ideal_gas.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -3,7 +3,7 @@
 // over the particles in a window of |rho - rho_exact|, |v_x - v_exact| and |P - P_exact|, at
 // the particles' own x and the run's time. The window keeps out the waves of a periodic box's
 // mirrored interface.
-#include "remora/particles.hpp"
+#include "remora/core/particles.hpp"
 #include "remora/spec/scene.hpp"
 
 #include <cstddef>

@@ -2,7 +2,7 @@
 // The resolved scene: every field of schemas/scene.schema.json with its default filled in.
 // Defaults live here, in the member initialisers, and nowhere else; the schema's "default"
 // keywords document them for users.
-#include "remora/box.hpp"
+#include "remora/core/box.hpp"
 
 #include <nlohmann/json.hpp>
 

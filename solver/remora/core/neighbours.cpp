@@ -1,0 +1,253 @@
+#include "remora/core/neighbours.hpp"
+
+#include <omp.h>
+
+#include <limits>
+#include <stdexcept>
+
+namespace remora {
+
+namespace {
+
+// Enough cells to resolve cell_size, never more than about eight per particle.
+int cells_along_axis(double extent, double cell_size, std::size_t particle_count) {
+    const double per_axis_cap = std::max(1.0, std::cbrt(8.0 * static_cast<double>(particle_count)));
+    return static_cast<int>(std::clamp(std::floor(extent / cell_size), 1.0, per_axis_cap));
+}
+
+} // namespace
+
+void CellGrid::build(const Particles& particles, const Box& box, double cell_size) {
+    if (!(cell_size > 0.0)) throw std::invalid_argument("cell size must be positive");
+    box_ = box;
+    const std::array<const std::vector<double>*, 3> coordinates{&particles[Field::position_x],
+                                                                &particles[Field::position_y],
+                                                                &particles[Field::position_z]};
+    const std::size_t count = particles.size();
+
+    max_radius_ = std::numeric_limits<double>::infinity();
+    for (int axis = 0; axis < 3; ++axis) {
+        double low = 0.0, extent = box.size[axis];
+        if (box.periodic) {
+            max_radius_ = std::min(max_radius_, 0.5 * box.size[axis]);
+        } else if (count > 0) {
+            const auto [lowest, highest] =
+                std::minmax_element(coordinates[axis]->begin(), coordinates[axis]->end());
+            low = *lowest;
+            extent = std::max(*highest - *lowest, cell_size);
+        }
+        cells_[axis] = cells_along_axis(extent, cell_size, count);
+        origin_[axis] = low;
+        cell_size_[axis] = extent / cells_[axis];
+    }
+
+    auto cell_of_particle = [&](std::size_t i) {
+        std::array<int, 3> index{};
+        for (int axis = 0; axis < 3; ++axis) {
+            const double coordinate = box.wrap((*coordinates[axis])[i], axis);
+            index[axis] = std::clamp(
+                static_cast<int>(std::floor((coordinate - origin_[axis]) / cell_size_[axis])), 0,
+                cells_[axis] - 1);
+        }
+        return (static_cast<std::size_t>(index[0]) * cells_[1] + index[1]) * cells_[2] + index[2];
+    };
+    const std::size_t total_cells = static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2];
+    cell_of_.resize(count);
+    cell_start_.assign(total_cells + 1, 0);
+    for (std::size_t i = 0; i < count; ++i) {
+        cell_of_[i] = static_cast<std::uint32_t>(cell_of_particle(i));
+        ++cell_start_[cell_of_[i] + 1];
+    }
+    for (std::size_t c = 0; c < total_cells; ++c)
+        cell_start_[c + 1] += cell_start_[c];
+    sorted_.resize(count);
+    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < count; ++i)
+        sorted_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, std::size_t cell,
+                            double radius) {
+    const auto& order = grid.order();
+    const double* __restrict px = particles.data(Field::position_x);
+    const double* __restrict py = particles.data(Field::position_y);
+    const double* __restrict pz = particles.data(Field::position_z);
+    std::size_t total = 0;
+    grid.for_each_cell_near_cell(cell, radius, [&](std::size_t other) {
+        total += grid.cell_end(other) - grid.cell_begin(other);
+    });
+    index.resize(total);
+    x.resize(total);
+    y.resize(total);
+    z.resize(total);
+    // Raw pointers, so that the stores cannot be taken to alias the vectors' own fields.
+    std::uint32_t* __restrict out_index = index.data();
+    double* __restrict out_x = x.data();
+    double* __restrict out_y = y.data();
+    double* __restrict out_z = z.data();
+    const std::uint32_t* __restrict sorted = order.data();
+    std::size_t slot = 0;
+    grid.for_each_cell_near_cell(cell, radius, [&](std::size_t other) {
+        const std::uint32_t end = grid.cell_end(other);
+        for (std::uint32_t k = grid.cell_begin(other); k < end; ++k, ++slot) {
+            const std::uint32_t j = sorted[k];
+            out_index[slot] = j;
+            out_x[slot] = px[j];
+            out_y[slot] = py[j];
+            out_z[slot] = pz[j];
+        }
+    });
+    distance_squared.resize(index.size());
+}
+
+void CandidateBlock::distances_from(const Box& box, double xi, double yi, double zi) {
+    const std::size_t count = index.size();
+    const double* __restrict cx = x.data();
+    const double* __restrict cy = y.data();
+    const double* __restrict cz = z.data();
+    double* __restrict out = distance_squared.data();
+    if (!box.periodic) {
+#pragma omp simd
+        for (std::size_t k = 0; k < count; ++k) {
+            const double dx = xi - cx[k], dy = yi - cy[k], dz = zi - cz[k];
+            out[k] = dx * dx + dy * dy + dz * dz;
+        }
+        return;
+    }
+    // Branch-free minimum image, so that the loop vectorises; d - L * 0 is d exactly, so this
+    // is the same arithmetic as Box::separation.
+    const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
+    const double hx = 0.5 * lx, hy = 0.5 * ly, hz = 0.5 * lz;
+#pragma omp simd
+    for (std::size_t k = 0; k < count; ++k) {
+        double dx = xi - cx[k], dy = yi - cy[k], dz = zi - cz[k];
+        dx -= dx > hx ? lx : 0.0;
+        dx += dx < -hx ? lx : 0.0;
+        dy -= dy > hy ? ly : 0.0;
+        dy += dy < -hy ? ly : 0.0;
+        dz -= dz > hz ? lz : 0.0;
+        dz += dz < -hz ? lz : 0.0;
+        out[k] = dx * dx + dy * dy + dz * dz;
+    }
+}
+
+void build_neighbour_list(const Particles& particles, const Box& box, const CellGrid& grid,
+                          NeighbourList& list, double reach) {
+    const double* __restrict h = particles.data(Field::smoothing_length);
+    const auto& order = grid.order();
+    const std::size_t count = particles.size();
+    const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+    list.thread_indices.resize(threads);
+    list.thread_scatter_only.resize(threads);
+    // Room in every thread's buffer for all of the last build's pairs: cells go to threads
+    // dynamically, so any thread may take any share, and a share that outgrew its buffer
+    // would allocate inside the step loop. Grown by half as much again, so that it is rare.
+    const std::size_t room = list.indices.size();
+    for (std::size_t t = 0; t < threads; ++t) {
+        list.thread_indices[t].items.clear();
+        list.thread_scatter_only[t].items.clear();
+        if (list.thread_indices[t].items.capacity() < room)
+            list.thread_indices[t].items.reserve(room + room / 2);
+        if (list.thread_scatter_only[t].items.capacity() < room)
+            list.thread_scatter_only[t].items.reserve(room + room / 2);
+    }
+    list.gather_thread.resize(count);
+    list.gather_start.resize(count);
+    list.gather_offsets.assign(count + 1, 0);
+
+    // Gather pairs, r < 2 h_i, each flagged when r >= 2 h_j too (i is then only a scatter
+    // neighbour of j), into per-thread buffers in one pass.
+    auto radius_of_cell = [&](std::size_t cell) {
+        double largest = 0.0;
+        for (std::uint32_t k = grid.cell_begin(cell); k < grid.cell_end(cell); ++k)
+            largest = std::max(largest, h[order[k]]);
+        return 2.0 * reach * largest;
+    };
+    for_each_particle_with_candidates(
+        particles, box, grid, radius_of_cell, [&](std::uint32_t i, const CandidateBlock& block) {
+            const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+            auto& indices = list.thread_indices[thread].items;
+            auto& scatter_only = list.thread_scatter_only[thread].items;
+            list.gather_thread[i] = static_cast<std::uint32_t>(thread);
+            list.gather_start[i] = indices.size();
+            const double support_squared = 4.0 * reach * reach * h[i] * h[i];
+            for (std::size_t k = 0; k < block.index.size(); ++k) {
+                const std::uint32_t j = block.index[k];
+                const double r_squared = block.distance_squared[k];
+                if (r_squared >= support_squared || j == i) continue;
+                indices.push_back(j);
+                scatter_only.push_back(r_squared >= 4.0 * reach * reach * h[j] * h[j]);
+            }
+            list.gather_offsets[i + 1] = indices.size() - list.gather_start[i];
+        });
+    for (std::size_t i = 0; i < count; ++i)
+        list.gather_offsets[i + 1] += list.gather_offsets[i];
+
+    // The union: each particle's gather neighbours, then those that reach it only from their
+    // own larger h, appended in index order (a serial pass, for reproducibility).
+    list.offsets.assign(count + 1, 0);
+    for (std::size_t i = 0; i < count; ++i) {
+        const auto& scatter_only = list.thread_scatter_only[list.gather_thread[i]].items;
+        const auto& indices = list.thread_indices[list.gather_thread[i]].items;
+        const std::uint64_t gathered = list.gather_offsets[i + 1] - list.gather_offsets[i];
+        list.offsets[i + 1] += gathered;
+        for (std::uint64_t k = list.gather_start[i]; k < list.gather_start[i] + gathered; ++k)
+            if (scatter_only[k]) ++list.offsets[indices[k] + 1];
+    }
+    for (std::size_t i = 0; i < count; ++i)
+        list.offsets[i + 1] += list.offsets[i];
+    list.indices.resize(list.offsets[count]);
+    list.cursor.resize(count);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < count; ++i) {
+        const auto& indices = list.thread_indices[list.gather_thread[i]].items;
+        const std::uint64_t gathered = list.gather_offsets[i + 1] - list.gather_offsets[i];
+        std::copy_n(indices.begin() + static_cast<std::ptrdiff_t>(list.gather_start[i]), gathered,
+                    list.indices.begin() + static_cast<std::ptrdiff_t>(list.offsets[i]));
+        list.cursor[i] = list.offsets[i] + gathered;
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+        const auto& scatter_only = list.thread_scatter_only[list.gather_thread[i]].items;
+        const auto& indices = list.thread_indices[list.gather_thread[i]].items;
+        const std::uint64_t gathered = list.gather_offsets[i + 1] - list.gather_offsets[i];
+        for (std::uint64_t k = list.gather_start[i]; k < list.gather_start[i] + gathered; ++k)
+            if (scatter_only[k])
+                list.indices[list.cursor[indices[k]]++] = static_cast<std::uint32_t>(i);
+    }
+    measure_distances(particles, box, list);
+}
+
+void measure_distances(const Particles& particles, const Box& box, NeighbourList& list) {
+    const double* x = particles.data(Field::position_x);
+    const double* y = particles.data(Field::position_y);
+    const double* z = particles.data(Field::position_z);
+    list.distances.resize(list.indices.size());
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::size_t i = 0; i < list.size(); ++i)
+        for (std::uint64_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
+            const std::uint32_t j = list.indices[k];
+            const double dx = box.separation(x[i], x[j], 0);
+            const double dy = box.separation(y[i], y[j], 1);
+            const double dz = box.separation(z[i], z[j], 2);
+            list.distances[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
+        }
+}
+
+void remove_cross_phase_pairs(const Particles& particles, NeighbourList& list) {
+    const auto& phase = particles[Field::phase];
+    std::uint64_t kept = 0;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::uint64_t begin = list.offsets[i], end = list.offsets[i + 1];
+        list.offsets[i] = kept;
+        for (std::uint64_t k = begin; k < end; ++k)
+            if (phase[list.indices[k]] == phase[i]) {
+                list.indices[kept] = list.indices[k];
+                list.distances[kept++] = list.distances[k];
+            }
+    }
+    list.offsets[list.size()] = kept;
+    list.indices.resize(kept);
+    list.distances.resize(kept);
+}
+
+} // namespace remora

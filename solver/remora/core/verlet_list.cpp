@@ -1,0 +1,168 @@
+#include "remora/core/verlet_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <omp.h>
+
+namespace remora {
+
+// Why covers() is enough. Let D_k be particle k's displacement since the build, g(k) its
+// group, W_g the mean displacement of group g, e_k = |D_k - W_g(k)| and E_g the largest e_k in
+// g. Take a pair (i, j) missing from the list, so r0 >= max(R_i, R_j) at the build, and call i
+// the one with the larger smoothing length now (h_i >= h_j). The separation now is the build
+// separation shifted by D_i - D_j (images included), so
+//   r >= r0 - |D_i - D_j| >= R_i - (e_i + |W_g(i) - W_g(j)| + E_g(j)).
+// Group g(j) has a member with h <= h_i, so covers() bounds the bracket by the largest of
+// E_g + |W_g(i) - W_g| over groups whose smallest h is at most h_i, and requires
+//   2 h_i + e_i + that largest <= R_i   for every i.
+// Then r >= 2 h_i = 2 max(h_i, h_j): no missing pair interacts, and none lies within the
+// gather radius of either particle. The list therefore serves the smoothing-length solve and
+// every pair sum exactly as a fresh cell search would.
+
+void VerletList::build(const Particles& particles, const Box& box, const CellGrid& grid,
+                       double skin) {
+    const double reach = 1.0 + skin;
+    build_neighbour_list(particles, box, grid, pairs_, reach);
+    const std::size_t count = particles.size();
+    x0_.assign(particles[Field::position_x].begin(), particles[Field::position_x].end());
+    y0_.assign(particles[Field::position_y].begin(), particles[Field::position_y].end());
+    z0_.assign(particles[Field::position_z].begin(), particles[Field::position_z].end());
+    reach_.resize(count);
+    const double* h = particles.data(Field::smoothing_length);
+    for (std::size_t i = 0; i < count; ++i)
+        reach_[i] = 2.0 * reach * h[i];
+    deviation_.resize(count);
+    built_ = true;
+    ++builds_;
+}
+
+int VerletList::group_of(const Particles& particles, std::size_t i) const {
+    return particles.has(Field::phase) ? static_cast<int>(particles[Field::phase][i]) : 0;
+}
+
+void VerletList::measure_groups(const Particles& particles, const Box& box) {
+    const double* x = particles.data(Field::position_x);
+    const double* y = particles.data(Field::position_y);
+    const double* z = particles.data(Field::position_z);
+    const double* h = particles.data(Field::smoothing_length);
+    const std::size_t count = particles.size();
+    for (Group& group : groups_)
+        group = Group{};
+    auto displacement = [&](std::size_t i, double out[3]) {
+        out[0] = box.separation(x[i], x0_[i], 0);
+        out[1] = box.separation(y[i], y0_[i], 1);
+        out[2] = box.separation(z[i], z0_[i], 2);
+    };
+    for (std::size_t i = 0; i < count; ++i) {
+        const auto g = static_cast<std::size_t>(group_of(particles, i));
+        if (g >= groups_.size()) groups_.resize(g + 1);
+        double d[3];
+        displacement(i, d);
+        for (int a = 0; a < 3; ++a)
+            groups_[g].mean[a] += d[a];
+        ++groups_[g].members;
+    }
+    for (Group& group : groups_) {
+        for (double& component : group.mean)
+            component /= static_cast<double>(std::max<std::size_t>(group.members, 1));
+        group.smallest_h = std::numeric_limits<double>::infinity();
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+        Group& group = groups_[static_cast<std::size_t>(group_of(particles, i))];
+        double d[3];
+        displacement(i, d);
+        const double ex = d[0] - group.mean[0], ey = d[1] - group.mean[1],
+                     ez = d[2] - group.mean[2];
+        deviation_[i] = std::sqrt(ex * ex + ey * ey + ez * ez);
+        group.largest_deviation = std::max(group.largest_deviation, deviation_[i]);
+        group.smallest_h = std::min(group.smallest_h, h[i]);
+    }
+}
+
+bool VerletList::covers(const Particles& particles, const Box& box) {
+    if (!built_ || particles.size() != reach_.size()) return false;
+    measure_groups(particles, box);
+    const double* h = particles.data(Field::smoothing_length);
+    const std::size_t count = particles.size();
+    bool covered = true;
+#pragma omp parallel for reduction(&& : covered)
+    for (std::size_t i = 0; i < count; ++i) {
+        const Group& own = groups_[static_cast<std::size_t>(group_of(particles, i))];
+        double partner_bound = 0.0;
+        for (const Group& other : groups_) {
+            if (other.members == 0 || other.smallest_h > h[i]) continue;
+            const double wx = own.mean[0] - other.mean[0], wy = own.mean[1] - other.mean[1],
+                         wz = own.mean[2] - other.mean[2];
+            partner_bound = std::max(partner_bound, other.largest_deviation +
+                                                        std::sqrt(wx * wx + wy * wy + wz * wz));
+        }
+        covered = covered && 2.0 * h[i] + deviation_[i] + partner_bound <= reach_[i];
+    }
+    return covered;
+}
+
+void VerletList::select_interacting(const Particles& particles, const ActiveSet& active,
+                                    NeighbourList& interacting) {
+    const double* __restrict h = particles.data(Field::smoothing_length);
+    const double* __restrict distance = pairs_.distances.data();
+    const std::uint32_t* __restrict index = pairs_.indices.data();
+    const std::size_t count = particles.size();
+    const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+    thread_indices_.resize(threads);
+    thread_distances_.resize(threads);
+    interacting.offsets.resize(count + 1);
+    interacting.offsets[0] = 0;
+    // One pass: each thread keeps the pairs of a contiguous range of particles, so that the
+    // ranges concatenate in particle order whatever the thread count.
+    std::vector<std::size_t>& first = range_start_;
+    std::vector<std::uint64_t>& kept_count = range_kept_;
+    first.assign(threads, count);
+    kept_count.assign(threads, 0);
+#pragma omp parallel
+    {
+        const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+        const auto team = static_cast<std::size_t>(omp_get_num_threads());
+        const std::size_t begin = count * thread / team, end = count * (thread + 1) / team;
+        first[thread] = begin;
+        // Sized for every candidate of the range, so that the loop below writes each pair
+        // and advances past the kept ones without a branch.
+        const std::uint64_t bound = pairs_.offsets[end] - pairs_.offsets[begin];
+        auto& kept_indices = thread_indices_[thread].items;
+        auto& kept_distances = thread_distances_[thread].items;
+        if (kept_indices.size() < bound) kept_indices.resize(bound + bound / 8);
+        if (kept_distances.size() < bound) kept_distances.resize(bound + bound / 8);
+        std::uint32_t* __restrict out_index = kept_indices.data();
+        double* __restrict out_distance = kept_distances.data();
+        std::uint64_t kept = 0;
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::uint64_t before = kept;
+            if (!active.contains(i)) {
+                interacting.offsets[i + 1] = 0;
+                continue;
+            }
+            for (std::uint64_t k = pairs_.offsets[i]; k < pairs_.offsets[i + 1]; ++k) {
+                out_index[kept] = index[k];
+                out_distance[kept] = distance[k];
+                kept += distance[k] < 2.0 * std::max(h[i], h[index[k]]) ? 1 : 0;
+            }
+            interacting.offsets[i + 1] = kept - before;
+        }
+        kept_count[thread] = kept;
+    }
+    for (std::size_t i = 0; i < count; ++i)
+        interacting.offsets[i + 1] += interacting.offsets[i];
+    interacting.indices.resize(interacting.offsets[count]);
+    interacting.distances.resize(interacting.offsets[count]);
+#pragma omp parallel for schedule(static, 1)
+    for (std::size_t thread = 0; thread < threads; ++thread) {
+        if (first[thread] >= count) continue;
+        const std::uint64_t at = interacting.offsets[first[thread]];
+        std::copy_n(thread_indices_[thread].items.begin(), kept_count[thread],
+                    interacting.indices.begin() + static_cast<std::ptrdiff_t>(at));
+        std::copy_n(thread_distances_[thread].items.begin(), kept_count[thread],
+                    interacting.distances.begin() + static_cast<std::ptrdiff_t>(at));
+    }
+}
+
+} // namespace remora

@@ -1,0 +1,79 @@
+#include "remora/integrate/step_assignment.hpp"
+
+#include "remora/core/health.hpp"
+#include "remora/integrate/timestep.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+namespace remora {
+
+namespace {
+
+[[noreturn]] void report_too_short(const Particles& particles, std::size_t i, long step,
+                                   const TimestepCriteria::Limit& limit, const char* reason,
+                                   double bound) {
+    std::ostringstream problem;
+    problem << "fell to " << limit.dt << ", " << reason << " " << bound << " ("
+            << TimestepCriteria::name(limit.criterion) << " limit)";
+    throw NumericalError(particles.ids()[i], step, "time_step", problem.str());
+}
+
+} // namespace
+
+// Serial: the loops are short beside a step's pair sums, and a serial order makes the wakes,
+// and so the run, the same whatever the thread count.
+const std::vector<StepAssignment::Shortened>&
+StepAssignment::assign(TimeBins& bins, const ActiveSet& starting, const NeighbourList& neighbours,
+                       const Particles& particles, const Scene& scene, long step) {
+    const TimestepCriteria criteria(particles, scene.integrator, scene.viscosity);
+    const std::size_t count = particles.size();
+    new_bin_.resize(count);
+    wake_.assign(count, 0);
+    shortened_.clear();
+    const int spread = bins.neighbour_bins();
+    for (std::size_t n = 0; n < starting.size(); ++n) {
+        const std::uint32_t i = starting[n];
+        const TimestepCriteria::Limit limit = criteria.of(i);
+        if (limit.dt < scene.integrator.dt_min)
+            report_too_short(particles, i, step, limit, "below dt_min =", scene.integrator.dt_min);
+        new_bin_[i] = bins.bin_for(limit.dt);
+        if (new_bin_[i] > bins.max_bin())
+            report_too_short(particles, i, step, limit, "below the block's shortest step,",
+                             bins.ticks_to_time(1));
+    }
+    // The limiter among the starting particles, to its fixed point: a raised bin may raise a
+    // neighbour's in turn. Bins only rise, and not past max_bin, so the loop ends.
+    auto current_bin = [&](std::uint32_t j) {
+        return starting.contains(j) ? new_bin_[j] : bins.bin(j);
+    };
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (std::size_t n = 0; n < starting.size(); ++n) {
+            const std::uint32_t i = starting[n];
+            int bin = new_bin_[i];
+            for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k)
+                bin = std::max(bin, current_bin(neighbours.indices[k]) - spread);
+            bin = bins.aligned(std::min(bin, bins.max_bin()));
+            changed = changed || bin != new_bin_[i];
+            new_bin_[i] = bin;
+        }
+    }
+    for (std::size_t n = 0; n < starting.size(); ++n) {
+        const std::uint32_t i = starting[n];
+        bins.start_step(i, new_bin_[i]);
+        for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k) {
+            const std::uint32_t j = neighbours.indices[k];
+            if (!starting.contains(j)) wake_[j] = std::max(wake_[j], new_bin_[i] - spread);
+        }
+    }
+    for (std::size_t j = 0; j < count; ++j) {
+        if (wake_[j] <= bins.bin(j)) continue;
+        const double former_length = bins.step_length(j);
+        if (bins.shorten(j, wake_[j]))
+            shortened_.push_back({static_cast<std::uint32_t>(j), former_length});
+    }
+    return shortened_;
+}
+
+} // namespace remora
