@@ -1,4 +1,6 @@
-# remora's front door. Every target installs its Debian packages first (only those missing).
+# remora's front door: build, test, deps, bench and fuzz. Every target installs its Debian
+# packages first (only those missing). What the study runs and generates (reproduce, campaigns,
+# figures, report and the side studies) is study/study.mk, included at the end.
 BUILD_DIR ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
@@ -21,10 +23,9 @@ endif
 
 DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libhdf5-dev libfftw3-dev libeigen3-dev \
 	nlohmann-json3-dev libsqlite3-dev libgtest-dev libbenchmark-dev libvalijson-dev \
-	libcli11-dev python3-h5py python3-numpy python3-matplotlib python3-yt
+	libcli11-dev python3-h5py python3-numpy python3-matplotlib python3-yt python3-pytest
 
-.PHONY: all deps configure build test bench vectorisation speed time-steps estimators scheme-space \
-	clump-heating fuzz reproduce campaigns figures report clean
+.PHONY: all deps configure build test bench vectorisation fuzz clean
 
 all: build
 
@@ -91,105 +92,7 @@ fuzz: deps
 vectorisation: build
 	bench/vectorisation_report.sh $(BUILD_DIR) results/vectorisation.md
 
-# The main job: the Sod check, every campaign of the study (campaign/specs/), the tables, the
-# figures and the report, all from scratch into results/ (the database and runs stay out of
-# git). QUICK=1 runs one seed and three Mach points per medium into results/quick/ instead.
-PYTHON := /usr/bin/python3
-CAMPAIGN := $(BUILD_DIR)/campaign/campaign
-# Each campaign of the study runs under the study's h rule (neighbour_count), and those the
-# report's "The smoothing-length rule" compares also under the kernel-weighted count, through
-# their *_weighted_count twins (campaign/specs/, "extends").
-RULE_CAMPAIGNS := table2 table3 mach_scan symmetrisation symmetrisation_free clump_profile
-STUDY_CAMPAIGNS := $(foreach spec,$(RULE_CAMPAIGNS),$(spec) $(spec)_weighted_count) scheme_choices
-ifdef QUICK
-RESULTS := results/quick
-ONLY_table2 := --only 'seed=[1]'
-ONLY_table3 := --only 'seed=[1]'
-ONLY_clump_profile := --only 'seed=[1]'
-ONLY_mach_scan := --only 'mach_number=[0.33,1.0,2.0]'
-else
-RESULTS := results
-endif
-DATABASE := $(RESULTS)/remora.sqlite
-SCHEME_SPACE_DATABASE := results/scheme_space/remora.sqlite
-
-reproduce: build
-	@start=$$(date +%s); \
-	$(MAKE) --no-print-directory campaigns figures report && \
-	echo "make reproduce$(if $(QUICK), QUICK=1): $$(( $$(date +%s) - start )) s wall" | \
-		tee $(RESULTS)/reproduce_time.txt
-
-campaigns: build
-	mkdir -p $(RESULTS)/runs
-	$(BUILD_DIR)/solver/solver run solver/scenes/sod.json --out $(RESULTS)/runs/sod --overwrite --quiet
-	$(foreach spec,$(STUDY_CAMPAIGNS),$(CAMPAIGN) --db $(DATABASE) run $(spec).json \
-		$(ONLY_$(spec:_weighted_count=)) &&) true
-	$(foreach table,table2 table3 table2_weighted_count table3_weighted_count,\
-		$(CAMPAIGN) --db $(DATABASE) table $(table).json --csv $(RESULTS)/$(table).csv &&) true
-
-figures: deps
-	$(PYTHON) results/scripts/figures.py --db $(DATABASE) --out $(RESULTS)/figures
-
-report: deps
-	$(PYTHON) results/scripts/report.py --db $(DATABASE) --figures $(RESULTS)/figures \
-		--out $(RESULTS)/REPORT.md --scheme-db $(SCHEME_SPACE_DATABASE)
-ifdef QUICK
-	if [ -f results/remora.sqlite ]; then $(PYTHON) results/scripts/compare.py \
-		--full results/remora.sqlite --quick $(DATABASE) --out $(RESULTS)/COMPARISON.md; fi
-endif
-
-# Speed against error (issue 7): Tables 2 and 3 at one seed (their campaign wall time is the
-# throughput figure), the Mach 1 cell and the Sod tube over the scheme's cost settings, into
-# results/speed/; results/speed_vs_error.md and its figure are generated from that database.
-SPEED_DATABASE := results/speed/remora.sqlite
-speed: build
-	mkdir -p results/speed
-	$(CAMPAIGN) --db $(SPEED_DATABASE) run table2.json --only 'seed=[1]' --quiet
-	$(CAMPAIGN) --db $(SPEED_DATABASE) run table3.json --only 'seed=[1]' --quiet
-	$(CAMPAIGN) --db $(SPEED_DATABASE) run speed_drag.json --quiet
-	$(CAMPAIGN) --db $(SPEED_DATABASE) run speed_sod.json --quiet
-	$(PYTHON) results/scripts/speed_vs_error.py --db $(SPEED_DATABASE) \
-		--out results/speed_vs_error.md --figures results/figures
-
-# Individual against global time steps (issue 7): the Table 2 x1 cells, the Sedov blast and
-# the Sod tube, one job at a time, into results/time_steps/; results/time_steps.md from it.
-TIME_STEPS_DATABASE := results/time_steps/remora.sqlite
-time-steps: build
-	mkdir -p results/time_steps
-	$(CAMPAIGN) --db $(TIME_STEPS_DATABASE) run time_steps.json --quiet
-	$(CAMPAIGN) --db $(TIME_STEPS_DATABASE) run time_steps_sedov.json --quiet
-	$(CAMPAIGN) --db $(TIME_STEPS_DATABASE) run time_steps_sod.json --quiet
-	$(PYTHON) results/scripts/time_steps_report.py --db $(TIME_STEPS_DATABASE) \
-		--out results/time_steps.md
-
-# R_eff by estimator and the spread of realisations (issue 9): the Table 2 x1 cells over seeds
-# (new glass and clump) and over clump positions in the same glass, into results/estimators/;
-# results/estimators.md from it.
-ESTIMATORS_DATABASE := results/estimators/remora.sqlite
-estimators: build
-	mkdir -p results/estimators
-	$(CAMPAIGN) --db $(ESTIMATORS_DATABASE) run table2.json --only 'n_hot_factor=[1]' --quiet
-	$(CAMPAIGN) --db $(ESTIMATORS_DATABASE) run clump_positions.json --quiet
-	$(PYTHON) results/scripts/estimators_report.py --db $(ESTIMATORS_DATABASE) \
-		--out results/estimators.md
-
-# What sets the drag (issue 10): each scheme switch alone in the three x1 regimes at three clump
-# positions, the two most influential crossed, and the paper's 18 cells for the paper's default
-# and the combination closest to the paper, into results/scheme_space/; results/scheme_space.md
-# and its tornado chart from it, and the same section into REPORT.md.
-scheme-space: build
-	mkdir -p results/scheme_space
-	$(CAMPAIGN) --db $(SCHEME_SPACE_DATABASE) run scheme_space.json --quiet
-	$(CAMPAIGN) --db $(SCHEME_SPACE_DATABASE) run scheme_space_cross.json --quiet
-	$(CAMPAIGN) --db $(SCHEME_SPACE_DATABASE) run scheme_space_tables.json --quiet
-	$(PYTHON) results/scripts/scheme_space.py --db $(SCHEME_SPACE_DATABASE) \
-		--out results/scheme_space.md --figures results/figures --report results/REPORT.md
-
-# The clump's temperature and size under each clump preparation, the first 0.6 Gyr of the
-# Mach 1 cell (issue 10: why phase decoupling is also run with the floor).
-clump-heating: build
-	$(PYTHON) results/scripts/clump_heating.py --solver $(BUILD_DIR)/solver/solver \
-		--out results/clump_heating.md
-
 clean:
 	rm -rf $(BUILD_DIR)
+
+include study/study.mk

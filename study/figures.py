@@ -3,8 +3,8 @@
 
   figures.py --db results/remora.sqlite --out results/figures
 
-Each figure's caption is in the report (report.py), which reads the same computations
-(study.py).
+Each figure's caption is in the report (report.py); both draw on the same data and
+computations (remora_study/loading.py and measurements.py).
 """
 import argparse
 import math
@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-import study  # noqa: E402
+from remora_study import loading, markdown, measurements  # noqa: E402
 
 MEDIUM_LABELS = {"hot": "hot, 10$^7$ K", "very_hot": "very hot, 10$^8$ K"}
 MEDIUM_COLOURS = {"hot": "tab:red", "very_hot": "tab:blue"}
@@ -44,7 +44,7 @@ def figure_drag_against_mach(points, directory):
         mach = np.array([p.mach for p in group])
         axes.errorbar(mach, [p.force for p in group], yerr=[p.force_error for p in group],
                       fmt="o", color=MEDIUM_COLOURS[medium], label=MEDIUM_LABELS[medium])
-        fiducial, h_ij = study.fiducial_force(group)
+        fiducial, h_ij = measurements.fiducial_force(group)
         curve = np.geomspace(mach.min() * 0.8, mach.max() * 1.2, 100)
         axes.plot(curve, fiducial(curve), "--", color=MEDIUM_COLOURS[medium],
                   label=f"Eq. 10, R = 2 h$_{{ij}}$ = {2 * h_ij:.3f} Mpc")
@@ -62,7 +62,7 @@ def figure_ratio_against_mach(points, directory):
         error = np.array([p.ratio_error for p in group])
         axes.errorbar(mach, ratio, yerr=error, fmt="o", color=MEDIUM_COLOURS[medium],
                       label=MEDIUM_LABELS[medium])
-        fit = study.power_law_fit(mach, ratio, error)
+        fit = measurements.power_law_fit(mach, ratio, error)
         curve = np.geomspace(mach.min() * 0.8, mach.max() * 1.2, 100)
         axes.plot(curve, fit.amplitude * curve ** fit.exponent, "-",
                   color=MEDIUM_COLOURS[medium],
@@ -88,9 +88,9 @@ def figure_temperature_change(points, directory):
     runs = regime_runs(points)
     figure, axes = plt.subplots(1, len(runs), figsize=(4.6 * len(runs), 3.8), squeeze=False)
     for ax, (point, label) in zip(axes[0], runs):
-        data = study.clump_frame(point.run.snapshot(-1))
+        data = measurements.clump_frame(point.run.snapshot(-1))
         temperature = point.run.medium_temperature
-        x, y, change = study.slice_map(data, data["TemperatureChange"] / temperature,
+        x, y, change = measurements.slice_map(data, data["TemperatureChange"] / temperature,
                                        (-1.2, 0.5), (-0.6, 0.6))
         limit = max(np.nanpercentile(np.abs(change), 99), 1e-3)
         image = ax.imshow(change.T, origin="lower", extent=(x[0], x[-1], y[0], y[-1]),
@@ -107,7 +107,7 @@ def figure_flow(points, directory):
     runs = regime_runs(points)
     figure, axes = plt.subplots(1, len(runs), figsize=(4.2 * len(runs), 4), squeeze=False)
     for ax, (point, label) in zip(axes[0], runs):
-        data = study.clump_frame(point.run.snapshot(-1))
+        data = measurements.clump_frame(point.run.snapshot(-1))
         offset, velocity = data["offset"], data["relative_velocity"]
         shown = ~data["clump"] & (np.abs(offset[:, 2]) < 0.5 * data["h_hot"]) & \
             (np.abs(offset[:, 0]) < 0.5) & (np.abs(offset[:, 1]) < 0.5)
@@ -129,7 +129,7 @@ def figure_flow(points, directory):
 def figure_radial(points, directory):
     figure, axes = plt.subplots(figsize=(6, 4.5))
     for (point, label), colour in zip(regime_runs(points), ("tab:blue", "tab:red", "tab:purple")):
-        radius, correlation = study.rebinned(study.read_csv(point.run.directory / "radial.csv"), 4)
+        radius, correlation = measurements.rebinned(loading.read_csv(point.run.directory / "radial.csv"), 4)
         axes.plot(radius, correlation, color=colour, label=label)
         for radius, style in ((2 * point.h_ij, "--"), (2 * point.h_hot, ":")):
             axes.axvline(radius, color=colour, ls=style, lw=0.8)
@@ -156,7 +156,7 @@ def figure_remora_path(points, directory):
     point = remora_run(points)
     if point is None:
         return
-    path = study.read_csv(point.run.directory / "remora_path.csv")
+    path = loading.read_csv(point.run.directory / "remora_path.csv")
     figure, axes = plt.subplots(1, 2, figsize=(9, 4.2))
     for ax, (first, second) in zip(axes, (("dx_mpc", "dy_mpc"), ("dx_mpc", "dz_mpc"))):
         trace = ax.scatter(path[first], path[second], c=path["time_gyr"], s=4, cmap="viridis")
@@ -182,10 +182,10 @@ def figure_table(database, name, factor_axis, directory):
     runs = database.runs(name)
     if not runs:
         return
-    paper = study.paper_table(name)
+    paper = loading.paper_table(name)
     figure, axes = plt.subplots(1, 3, figsize=(12, 3.8), sharey=False)
-    grouped = study.cells(runs, "r_eff", lambda r: r.drag["r_eff"])
-    for ax, (regime, label) in zip(axes, study.REGIMES.items()):
+    grouped = loading.cells(runs, "r_eff", lambda r: r.drag["r_eff"])
+    for ax, (regime, label) in zip(axes, loading.REGIMES.items()):
         factors, means, scatters, paper_values = [], [], [], []
         for coordinates, cell in sorted(grouped.items(), key=lambda item: str(item[0])):
             c = dict(coordinates)
@@ -203,7 +203,7 @@ def figure_table(database, name, factor_axis, directory):
                     capsize=3, label="remora (mean ± seed scatter)")
         ax.plot(factors, np.array(paper_values)[order], "s--", color="k", label="study")
         ax.set(xlabel=f"{factor_axis.replace('_', ' ')} ×f", ylabel="R$_{eff}$ (Mpc)",
-               title=f"{study.table_title(name)}: Mach {label}")
+               title=f"{markdown.table_title(name)}: Mach {label}")
         ax.set_xticks(factors, [f"{f:g}" for f in factors])
         ax.minorticks_off()
         ax.legend(fontsize=7)
@@ -211,11 +211,11 @@ def figure_table(database, name, factor_axis, directory):
 
 
 def figure_cross_sections(database, directory):
-    pairs = study.profile_pairs(database)
+    pairs = loading.profile_pairs(database)
     if not pairs:
         return
     pair = pairs[0]
-    areas, maps, threshold = study.cross_sections(pair, -1)
+    areas, maps, threshold = measurements.cross_sections(pair, -1)
     figure, axes = plt.subplots(1, 2, figsize=(9, 4.2))
     for ax, name in zip(axes, ("compact", "diffuse")):
         axis, sigma = maps[name]
@@ -235,8 +235,8 @@ def main():
     arguments = parser.parse_args()
     directory = Path(arguments.out)
     directory.mkdir(parents=True, exist_ok=True)
-    database = study.Database(arguments.db)
-    points = study.mach_points(database)
+    database = loading.Database(arguments.db)
+    points = loading.mach_points(database)
     if points:
         figure_drag_against_mach(points, directory)
         figure_ratio_against_mach(points, directory)

@@ -1,98 +1,93 @@
-"""The report's section "The smoothing-length rule": the study's neighbour count (each
-campaign of `make reproduce`) beside the kernel-weighted count (its `*_weighted_count` twin,
-campaign/specs/), cell by cell with seed scatter. Every number is computed here from the
-database; report.py places the lines.
+"""The analysis behind the report's "The smoothing-length rule": the study's neighbour count
+(each campaign of `make reproduce`) beside the kernel-weighted count (its `*_weighted_count`
+twin, study/campaigns/), cell by cell with seed scatter. Returns data; rule_prose.py writes it.
+Units: Mpc and dyne as the result records, kpc where a key says so.
 """
 import math
 
 import numpy as np
 
-import study
-from study import g, pm, table
+from remora_study import loading, measurements
+from remora_study.loading import FACTOR_AXES, REGIMES, SYMMETRISATIONS
 
 # Each rule and the suffix of its campaigns' names.
 RULES = {"neighbour_count": "", "weighted_count": "_weighted_count"}
-TITLES = {"neighbour_count": "neighbour count", "weighted_count": "weighted count"}
-METHODS = study.SYMMETRISATIONS
+# Two rules whose |ln(remora / study)| differ by less than this are a tie.
+TIE = 0.01
+# The clumps compared with the compact one of the same seed: (gravity law, clump profile).
+COMPACT_CLUMP = ("spline", "compact")
+PROFILE_CLUMPS = {"eq14": ("repulsive", "compact"), "diffuse_core": ("repulsive", "diffuse_core")}
 
 
 def runs_by_rule(database, campaign):
+    """{rule: the runs of the campaign's twin under that rule}."""
     return {rule: database.runs(campaign + suffix) for rule, suffix in RULES.items()}
 
 
 def closer_rule(residuals):
-    """The rule whose |ln(remora / study)| is smaller, or 'tie' within 1%."""
+    """The rule whose |ln(remora / study)| is smaller, or "tie" within TIE."""
     (first, a), (second, b) = residuals.items()
-    if abs(abs(a) - abs(b)) < 0.01:
+    if abs(abs(a) - abs(b)) < TIE:
         return "tie"
-    return TITLES[first] if abs(a) < abs(b) else TITLES[second]
+    return first if abs(a) < abs(b) else second
 
 
-def table_rows(database, name):
-    """Per cell of Table 2 or 3: the study's R_eff and R/h_ij, each rule's mean ± seed scatter,
-    the rules' difference in units of its standard error, and the rule closer to the study."""
-    factor_axis = study.FACTOR_AXES[name]
-    paper = study.paper_table(name)
+def cells_by_rule(database, name):
+    """{(regime, factor): {rule: Cell}} of Table 2 or 3."""
+    factor_axis = FACTOR_AXES[name]
     cells = {}
     for rule, runs in runs_by_rule(database, name).items():
-        for coordinates, cell in study.cells(runs, "r_eff", lambda r: r.drag["r_eff"]).items():
+        for coordinates, cell in loading.cells(runs, "r_eff", lambda r: r.drag["r_eff"]).items():
             c = dict(coordinates)
             cells.setdefault((c["mach"], c[factor_axis]), {})[rule] = cell
-    rows, residuals_by_rule = [], {rule: [] for rule in RULES}
+    return cells
+
+
+def compared_cell(label, factor, paper_row, by_rule):
+    """One cell under both rules: each rule's R_eff and R/h_ij (mean and seed scatter) and log
+    residual against the study, the rules' relative difference and its distance in standard
+    errors, and the rule closer to the study."""
+    reference = float(paper_row["r_eff_mpc"])
+    rules, errors = {}, {}
+    for rule, cell in by_rule.items():
+        ratio_mean, ratio_scatter = measurements.mean_and_scatter(
+            [r.drag["r_eff_over_h_ij"] for r in cell.runs])
+        rules[rule] = {"mean": cell.mean, "scatter": cell.scatter, "ratio_mean": ratio_mean,
+                       "ratio_scatter": ratio_scatter,
+                       "residual": math.log(cell.mean / reference)}
+        errors[rule] = (cell.scatter / math.sqrt(len(cell.values)) if len(cell.values) > 1
+                        else 0.0)
+    neighbour, weighted = rules["neighbour_count"]["mean"], rules["weighted_count"]["mean"]
+    error = math.hypot(*errors.values())
+    return {"mach": label, "factor": factor, "study": paper_row["r_eff_mpc"], "rules": rules,
+            "difference": neighbour / weighted - 1.0,
+            "sigmas": abs(neighbour - weighted) / error if error else math.inf,
+            "closer": closer_rule({rule: values["residual"] for rule, values in rules.items()}),
+            "seeds": min(len(cell.values) for cell in by_rule.values())}
+
+
+def compared_table(database, name):
+    """Table 2 or 3 under both rules, cell by cell (cells with both rules only), with how often
+    each rule is closer to the study and the rms log residual of each. None without cells."""
+    factor_axis = FACTOR_AXES[name]
+    paper = loading.paper_table(name)
+    rows = []
     for (regime, factor), by_rule in sorted(
-            cells.items(), key=lambda item: (list(study.REGIMES).index(item[0][0]), item[0][1])):
+            cells_by_rule(database, name).items(),
+            key=lambda item: (list(REGIMES).index(item[0][0]), item[0][1])):
         if len(by_rule) < len(RULES):
             continue
-        label = study.REGIMES[regime]
+        label = REGIMES[regime]
         paper_row = next(row for row in paper if row["mach"] == label and
                          float(row[factor_axis]) == factor)
-        reference = float(paper_row["r_eff_mpc"])
-        row = [label, g(factor), paper_row["r_eff_mpc"]]
-        residuals, means, errors = {}, {}, {}
-        for rule, cell in by_rule.items():
-            mean, scatter = cell.mean, cell.scatter
-            ratio_mean, ratio_scatter = study.mean_and_scatter(
-                [r.drag["r_eff_over_h_ij"] for r in cell.runs])
-            row += [pm(mean, scatter), pm(ratio_mean, ratio_scatter)]
-            residuals[rule] = math.log(mean / reference)
-            residuals_by_rule[rule].append(residuals[rule])
-            means[rule] = mean
-            errors[rule] = scatter / math.sqrt(len(cell.values)) if len(cell.values) > 1 else 0.0
-        difference = means["neighbour_count"] / means["weighted_count"] - 1.0
-        error = math.hypot(*errors.values())
-        sigmas = abs(means["neighbour_count"] - means["weighted_count"]) / error if error else \
-            math.inf
-        row += [f"{difference:+.1%}", g(sigmas, 2), closer_rule(residuals),
-                min(len(cell.values) for cell in by_rule.values())]
-        rows.append(row)
-    return rows, residuals_by_rule
-
-
-def tables_part(database):
-    lines = []
-    summary = []
-    for name in study.FACTOR_AXES:
-        rows, residuals = table_rows(database, name)
-        if not rows:
-            continue
-        lines.append(f"### {study.table_title(name)} under both rules\n")
-        lines.append(table(
-            ["Mach", "×f", "R_eff study", "R_eff neighbour count", "R/h_ij neighbour count",
-             "R_eff weighted count", "R/h_ij weighted count", "Δ (neighbour / weighted − 1)",
-             "Δ in σ", "closer to the study", "seeds"], rows))
-        closer = [row[-2] for row in rows]
-        rms = {rule: math.sqrt(np.mean(np.square(values))) for rule, values in residuals.items()}
-        summary.append([study.table_title(name), closer.count(TITLES["neighbour_count"]),
-                        closer.count(TITLES["weighted_count"]), closer.count("tie"),
-                        f"{rms['neighbour_count']:.1%}", f"{rms['weighted_count']:.1%}"])
-    if summary:
-        lines.append("Which rule brings remora closer to the study, by |ln(remora / study)| "
-                     "of the cell means (a tie within 1%); the rms of that log residual over "
-                     "each table:\n")
-        lines.append(table(["table", "neighbour count closer", "weighted count closer", "ties",
-                            "rms residual, neighbour count", "rms residual, weighted count"],
-                           summary))
-    return lines
+        rows.append(compared_cell(label, factor, paper_row, by_rule))
+    if not rows:
+        return None
+    closer = [row["closer"] for row in rows]
+    return {"name": name, "rows": rows,
+            "closer": {choice: closer.count(choice) for choice in (*RULES, "tie")},
+            "rms": {rule: math.sqrt(np.mean(np.square([row["rules"][rule]["residual"]
+                                                       for row in rows]))) for rule in RULES}}
 
 
 def force_ratio(forces, method, errors):
@@ -103,152 +98,130 @@ def force_ratio(forces, method, errors):
     return ratio, ratio * relative
 
 
-def symmetrisation_part(database):
-    lines = []
+def constant_symmetrisations(database):
+    """Per rule with all four methods: each method's drag and standard error (dyne), and the
+    kernel, geometric and harmonic drag over the arithmetic mean's. None unless both rules
+    were run."""
     constant = runs_by_rule(database, "symmetrisation")
-    if all(constant.values()):
-        lines.append("### The four symmetrisations at constant velocity, Mach 1\n")
-        lines.append("Drag F (dyne) with its block-averaged standard error, and each method's "
-                     "drag over the arithmetic mean's (kernel : arithmetic : harmonic is the "
-                     "ordering the study discusses):\n")
-        rows = []
-        for rule, runs in constant.items():
-            forces = {r.coordinates["symmetrisation"]: r.drag["force"]["mean"] for r in runs}
-            errors = {r.coordinates["symmetrisation"]: r.drag["force"]["standard_error"]
-                      for r in runs}
-            if set(forces) != set(METHODS):
-                continue
-            row = [TITLES[rule]] + [f"{forces[m]:.3g} ± {errors[m]:.2g}" for m in METHODS]
-            for method in ("kernel_average", "geometric", "harmonic"):
-                ratio, error = force_ratio(forces, method, errors)
-                row.append(f"{ratio:.2f} ± {error:.2f}")
-            rows.append(row)
-        lines.append(table(["rule"] + [f"F {m}" for m in METHODS] +
-                           ["kernel : arithmetic", "geometric : arithmetic",
-                            "harmonic : arithmetic"], rows))
+    if not all(constant.values()):
+        return None
+    rows = []
+    for rule, runs in constant.items():
+        forces = {r.coordinates["symmetrisation"]: r.drag["force"]["mean"] for r in runs}
+        errors = {r.coordinates["symmetrisation"]: r.drag["force"]["standard_error"]
+                  for r in runs}
+        if set(forces) != set(SYMMETRISATIONS):
+            continue
+        rows.append({"rule": rule,
+                     "forces": {m: (forces[m], errors[m]) for m in SYMMETRISATIONS},
+                     "ratios": {m: force_ratio(forces, m, errors)
+                                for m in ("kernel_average", "geometric", "harmonic")}})
+    return rows
+
+
+def free_symmetrisations(database):
+    """Per regime and rule with an arithmetic-mean run: each method's R_eff (Mpc) and its
+    ratio to the arithmetic mean's. None unless both rules were run."""
     free = runs_by_rule(database, "symmetrisation_free")
-    if all(free.values()):
-        lines.append("### The four symmetrisations, free (Table 2 ×1, seed 1)\n")
-        lines.append("R_eff (Mpc), and in brackets R_eff over the arithmetic mean's:\n")
-        rows = []
-        for regime, label in study.REGIMES.items():
-            for rule, runs in free.items():
-                radii = {r.coordinates["symmetrisation"]: r.drag["r_eff"] for r in runs
-                         if r.coordinates["mach"] == regime}
-                if "arithmetic" not in radii:
-                    continue
-                rows.append([label, TITLES[rule]] + [
-                    f"{g(radii[m])} ({radii[m] / radii['arithmetic']:.2f})" if m in radii else "—"
-                    for m in METHODS])
-        lines.append(table(["Mach", "rule"] + METHODS, rows))
-    return lines
+    if not all(free.values()):
+        return None
+    rows = []
+    for regime, label in REGIMES.items():
+        for rule, runs in free.items():
+            radii = {r.coordinates["symmetrisation"]: r.drag["r_eff"] for r in runs
+                     if r.coordinates["mach"] == regime}
+            if "arithmetic" not in radii:
+                continue
+            rows.append({"mach": label, "rule": rule,
+                         "radii": {m: (radii[m], radii[m] / radii["arithmetic"]) if m in radii
+                                   else None for m in SYMMETRISATIONS}})
+    return rows
 
 
-def mach_part(database):
-    points = {rule: study.mach_points(database, "mach_scan" + suffix)
+def mach_scan(database):
+    """Power-law fits of R_eff/h_ij over the scan under each rule (all points, M < 1, M ≥ 1,
+    groups of three or more) and the scan's remora counts (mean below Mach 1 and above 1.2,
+    None where no point; the largest count). None unless both rules were run."""
+    points = {rule: loading.mach_points(database, "mach_scan" + suffix)
               for rule, suffix in RULES.items()}
     if not all(points.values()):
-        return []
-    lines = ["### The Mach-number scan under both rules\n",
-             "Power-law fits R_eff/h_ij = A M^b at constant velocity, both media together "
-             "(as in 'Drag against Mach number'):\n"]
-    rows = []
+        return None
+    fits, remoras = [], []
     for rule, group in points.items():
         for label, selected in (("all", group), ("M < 1", [p for p in group if p.mach < 1]),
                                 ("M ≥ 1", [p for p in group if p.mach >= 1])):
-            if len(selected) < 3:
-                continue
-            fit = study.power_law_fit([p.mach for p in selected], [p.ratio for p in selected],
-                                      [p.ratio_error for p in selected])
-            rows.append([TITLES[rule], label, f"{fit.amplitude:.3f} ± {fit.amplitude_error:.3f}",
-                         f"{fit.exponent:.3f} ± {fit.exponent_error:.3f}",
-                         f"{fit.reduced_chi2:.1f}", fit.points])
-    lines.append(table(["rule", "points", "A", "b", "χ²_red", "n"], rows))
-    lines.append("Remoras in the scan (time-mean count after the transient, the README's rule):\n")
-    rows = []
-    for rule, group in points.items():
+            if len(selected) >= 3:
+                fits.append({"rule": rule, "points": label, "fit": measurements.power_law_fit(
+                    [p.mach for p in selected], [p.ratio for p in selected],
+                    [p.ratio_error for p in selected])})
         below = [p.remoras_mean for p in group if p.mach < 1]
         above = [p.remoras_mean for p in group if p.mach > 1.2]
-        rows.append([TITLES[rule], g(np.mean(below), 2) if below else "—",
-                     g(np.mean(above), 2) if above else "—",
-                     max(p.remoras_max for p in group)])
-    lines.append(table(["rule", "mean count, M < 1", "mean count, M > 1.2", "largest count"],
-                       rows))
-    return lines
+        remoras.append({"rule": rule, "below": float(np.mean(below)) if below else None,
+                        "above": float(np.mean(above)) if above else None,
+                        "largest": max(p.remoras_max for p in group)})
+    return {"fits": fits, "remoras": remoras}
 
 
-def remora_table_part(database):
-    """The remora counts of the free Table 2 runs, per regime and rule."""
+def table2_remoras(database):
+    """Per regime and rule, the largest remora count of each free Table 2 run, averaged over
+    its runs: (mean, runs), or None without runs. None when no rule has any."""
     rows = []
-    for regime, label in study.REGIMES.items():
-        row = [label]
+    for regime, label in REGIMES.items():
+        counts = {}
         for rule, runs in runs_by_rule(database, "table2").items():
-            counts = [r.drag["remoras"]["max"] for r in runs if r.coordinates["mach"] == regime]
-            row.append(f"{np.mean(counts):.1f} ({len(counts)} runs)" if counts else "—")
-        rows.append(row)
-    if all(cell == "—" for row in rows for cell in row[1:]):
-        return []
-    return ["Remoras in the free Table 2 runs (the largest count a run saw, averaged over its "
-            "runs, every ×f and seed):\n",
-            table(["Mach"] + [TITLES[rule] for rule in RULES], rows)]
+            maxima = [r.drag["remoras"]["max"] for r in runs if r.coordinates["mach"] == regime]
+            counts[rule] = (float(np.mean(maxima)), len(maxima)) if maxima else None
+        rows.append({"mach": label, "rules": counts})
+    if all(count is None for row in rows for count in row["rules"].values()):
+        return None
+    return rows
 
 
-def profile_part(database):
-    """Each clump's constant-velocity drag over the compact clump's of the same seed, per rule:
-    the study's Eq. 14 clump (larger than the compact one) and the diffuse_core clump (its core
-    spread inside the compact clump's outermost radius)."""
+def profiles(database):
+    """Per rule and clump (PROFILE_CLUMPS): the constant-velocity drag over the compact clump's
+    of the same seed (mean and scatter), the clump's mean half-mass and outermost radius as
+    placed (kpc) and the seeds. None without any."""
     rows = []
     for rule, runs in runs_by_rule(database, "clump_profile").items():
         by_seed = {}
         for run in runs:
             key = (run.coordinates["gravity_law"], run.coordinates.get("clump_profile", "compact"))
             by_seed.setdefault(run.coordinates["seed"], {})[key] = run
-        compact = ("spline", "compact")
-        for label, key in (("Eq. 14 clump (repulsive law, larger)", ("repulsive", "compact")),
-                           ("diffuse_core (same outer radius)", ("repulsive", "diffuse_core"))):
-            ratios = [clumps[key].drag["force"]["mean"] / clumps[compact].drag["force"]["mean"]
-                      for clumps in by_seed.values() if key in clumps and compact in clumps]
-            radii = [(clumps[key].result["initial_conditions"]["clump"]["half_mass_radius"],
-                      clumps[key].result["initial_conditions"]["clump"]["radius"])
-                     for clumps in by_seed.values() if key in clumps]
+        for clump, key in PROFILE_CLUMPS.items():
+            ratios = [clumps[key].drag["force"]["mean"] /
+                      clumps[COMPACT_CLUMP].drag["force"]["mean"]
+                      for clumps in by_seed.values() if key in clumps and COMPACT_CLUMP in clumps]
+            placed = [clumps[key].result["initial_conditions"]["clump"]
+                      for clumps in by_seed.values() if key in clumps]
             if ratios:
-                rows.append([TITLES[rule], label, pm(*study.mean_and_scatter(ratios)),
-                             g(np.mean([r[0] for r in radii]) * 1e3, 3),
-                             g(np.mean([r[1] for r in radii]) * 1e3, 3), len(ratios)])
-    if not rows:
-        return []
-    return ["### A diffuse clump, under both rules\n",
-            "Constant velocity, Mach 1: each clump's drag over the compact clump's of the same "
-            "seed (mean ± scatter over seeds), with the clump's half-mass and outermost radius "
-            "as placed (kpc). The study found that spreading the clump lowers the drag.\n",
-            table(["rule", "clump", "drag / compact drag", "half-mass radius (kpc)",
-                   "outermost radius (kpc)", "seeds"], rows)]
+                rows.append({"rule": rule, "clump": clump,
+                             "ratio": measurements.mean_and_scatter(ratios),
+                             "half_mass_kpc": np.mean([c["half_mass_radius"] for c in placed]) * 1e3,
+                             "outer_kpc": np.mean([c["radius"] for c in placed]) * 1e3,
+                             "seeds": len(ratios)})
+    return rows or None
 
 
-def section(database):
-    """The section's Markdown lines, or none when no run of either rule is in the database."""
-    if not any(database.runs(name + suffix) for name in study.FACTOR_AXES
-               for suffix in RULES.values()):
-        return []
-    lines = ["## The smoothing-length rule\n",
-             "The brief's rule, each particle's h enclosing N_SPH neighbours within 2h, is "
-             "remora's default (`sph.smoothing_length_rule: neighbour_count`): h_i is half the "
-             "distance to the N_SPH-th nearest other particle, floored at h_min. Until this "
-             "rerun remora solved the kernel-weighted count (4π/3)(2h)³ Σ_j W(r_ij, h) = N_SPH "
-             "instead (`weighted_count`, self included). The two agree in a uniform medium, and "
-             "differ next to the clump, whose particles fall inside a hot particle's 2h: counted "
-             "one by one there, weighted by W near its centre. N_SPH = 58 under both; each "
-             "rule's campaigns are other jobs in one database.\n"]
-    h_hot = []
+def hot_smoothing_lengths(database):
+    """Per rule, the mean h_hot (Mpc) of the Table 2 x1 runs, its scatter and the runs."""
+    rows = []
     for rule, runs in runs_by_rule(database, "table2").items():
         values = [r.drag["h_hot"] for r in runs if r.coordinates["n_hot_factor"] == 1]
         if values:
-            h_hot.append([TITLES[rule], pm(*study.mean_and_scatter(values), digits=4),
-                          len(values)])
-    if h_hot:
-        lines.append("The hot medium's mean h in the Table 2 ×1 runs (the brief: "
-                     "0.100–0.105 Mpc):\n")
-        lines.append(table(["rule", "h_hot (Mpc)", "runs"], h_hot))
-    for part in (tables_part, symmetrisation_part, mach_part, remora_table_part, profile_part):
-        lines += part(database)
-    return lines
+            rows.append({"rule": rule, "h_hot": measurements.mean_and_scatter(values),
+                         "runs": len(values)})
+    return rows
+
+
+def rule(database):
+    """The section's data, or None when no Table 2 or 3 run of either rule is in the
+    database."""
+    if not any(database.runs(name + suffix) for name in FACTOR_AXES for suffix in RULES.values()):
+        return None
+    return {"h_hot": hot_smoothing_lengths(database),
+            "tables": [entry for entry in (compared_table(database, name) for name in FACTOR_AXES)
+                       if entry],
+            "constant_symmetrisations": constant_symmetrisations(database),
+            "free_symmetrisations": free_symmetrisations(database),
+            "mach_scan": mach_scan(database), "table2_remoras": table2_remoras(database),
+            "profiles": profiles(database)}
