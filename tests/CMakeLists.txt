@@ -56,3 +56,8 @@ add_test(NAME snapshot_loads_in_yt
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/snapshot_yt.sh $<TARGET_FILE:solver>
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(snapshot_loads_in_yt PROPERTIES LABELS unit)
+# The study's analysis (study/tests/): pytest over a small database built through the campaign's
+# schema. Debian's python3-pytest (`make deps`); no cache folder is left in the sources.
+add_test(NAME study_pytest
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/study/tests)
+set_tests_properties(study_pytest PROPERTIES LABELS unit)
