@@ -76,7 +76,8 @@ def main():
             for medium in full_fits if medium in quick_fits]
     lines.append("## Power-law fit R_eff/h_ij = A M^b\n")
     lines.append(table(["medium", "A full", "A quick", "b full", "b quick", "points"], rows))
-    exponents_full, exponents_quick = analysis.density_exponent(full), analysis.density_exponent(quick)
+    exponents_full = analysis.density_exponent(full)
+    exponents_quick = analysis.density_exponent(quick)
     lines.append("## Drag–density exponent s (Table 3)\n")
     lines.append(table(["Mach", "full", "quick"],
                        [[loading.REGIMES[r], f"{s:.2f} ± {e:.2f}",

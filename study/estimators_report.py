@@ -86,7 +86,8 @@ def main():
             "drag scene') picks R_eff. Estimators picked in these runs: "
             f"{', '.join(estimators)}. Seeds draw a new glass and a new clump; positions "
             "move the same clump within the same glass along the y–z diagonal.\n"]
-    text += [cell_section(regime, cells[regime]) for regime in loading.REGIMES if regime in cells]
+    text += [cell_section(regime, cells[regime]) for regime in loading.REGIMES
+             if regime in cells]
     spread_ratio = []
     for regime in loading.REGIMES:
         entries = cells.get(regime, [])

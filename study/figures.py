@@ -129,7 +129,8 @@ def figure_flow(points, directory):
 def figure_radial(points, directory):
     figure, axes = plt.subplots(figsize=(6, 4.5))
     for (point, label), colour in zip(regime_runs(points), ("tab:blue", "tab:red", "tab:purple")):
-        radius, correlation = measurements.rebinned(loading.read_csv(point.run.directory / "radial.csv"), 4)
+        radial = loading.read_csv(point.run.directory / "radial.csv")
+        radius, correlation = measurements.rebinned(radial, 4)
         axes.plot(radius, correlation, color=colour, label=label)
         for radius, style in ((2 * point.h_ij, "--"), (2 * point.h_hot, ":")):
             axes.axvline(radius, color=colour, ls=style, lw=0.8)

@@ -89,7 +89,8 @@ def cost_section(database):
     rows = []
     for (table_name, mach), runs in sorted(groups.items()):
         particles = [run.result["particles"] for run in runs]
-        k_wall, k_wall_error = measurements.power_law_exponent(particles, [r.wall_time_s for r in runs])
+        k_wall, k_wall_error = measurements.power_law_exponent(particles,
+                                                               [r.wall_time_s for r in runs])
         k_steps, _ = measurements.power_law_exponent(particles, [r.result["steps"] for r in runs])
         rows.append([table_name, loading.REGIMES[mach], f"{k_wall:.2f} ± {k_wall_error:.2f}",
                      f"{k_steps:.2f}"])

@@ -82,8 +82,9 @@ def header(document, data):
     document.add(f"Distinct runs: {data['distinct_runs']}, {data['job_time_h']:.2f} h of "
                  "single-thread job time in all.\n")
     if data["failed"]:
-        document.add(f"**{len(data['failed'])} jobs did not finish** and are left out: " + "; ".join(
-            f"`{f['job_id'][:12]}` {f['status']} ({f['error']})" for f in data["failed"]) + "\n")
+        document.add(f"**{len(data['failed'])} jobs did not finish** and are left out: " +
+                     "; ".join(f"`{f['job_id'][:12]}` {f['status']} ({f['error']})"
+                               for f in data["failed"]) + "\n")
 
 
 def study_table_row(row):

@@ -196,8 +196,9 @@ def profiles(database):
             if ratios:
                 rows.append({"rule": rule, "clump": clump,
                              "ratio": measurements.mean_and_scatter(ratios),
-                             "half_mass_kpc": np.mean([c["half_mass_radius"] for c in placed]) * 1e3,
-                             "outer_kpc": np.mean([c["radius"] for c in placed]) * 1e3,
+                             "half_mass_kpc": 1e3 * np.mean([c["half_mass_radius"]
+                                                             for c in placed]),
+                             "outer_kpc": 1e3 * np.mean([c["radius"] for c in placed]),
                              "seeds": len(ratios)})
     return rows or None
 

@@ -34,7 +34,8 @@ def tables(document, entries):
         document.add(table(
             ["Mach", "×f", "R_eff study", "R_eff neighbour count", "R/h_ij neighbour count",
              "R_eff weighted count", "R/h_ij weighted count", "Δ (neighbour / weighted − 1)",
-             "Δ in σ", "closer to the study", "seeds"], [compared_row(row) for row in entry["rows"]]))
+             "Δ in σ", "closer to the study", "seeds"],
+            [compared_row(row) for row in entry["rows"]]))
     if entries:
         document.add("Which rule brings remora closer to the study, by |ln(remora / study)| of "
                      "the cell means (a tie within 1%); the rms of that log residual over each "
@@ -74,7 +75,8 @@ def mach_scan(document, data):
     document.add("Power-law fits R_eff/h_ij = A M^b at constant velocity, both media together "
                  "(as in 'Drag against Mach number'):\n")
     document.add(table(["rule", "points", "A", "b", "χ²_red", "n"], [
-        [TITLES[f["rule"]], f["points"], f"{f['fit'].amplitude:.3f} ± {f['fit'].amplitude_error:.3f}",
+        [TITLES[f["rule"]], f["points"],
+         f"{f['fit'].amplitude:.3f} ± {f['fit'].amplitude_error:.3f}",
          f"{f['fit'].exponent:.3f} ± {f['fit'].exponent_error:.3f}",
          f"{f['fit'].reduced_chi2:.1f}", f["fit"].points] for f in data["fits"]]))
     document.add("Remoras in the scan (time-mean count after the transient, the README's rule):\n")

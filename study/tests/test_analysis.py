@@ -82,7 +82,8 @@ def test_symmetrisations_come_in_a_fixed_order_whatever_the_job_ids(fixture_data
     for job_id, method in methods_by_job.items():
         fixture_database.add_run("symmetrisation", {"symmetrisation": method},
                                  drag=drag_record(force=forces[method]), job_id=job_id)
-        fixture_database.add_run("symmetrisation_free", {"mach": "mach_1", "symmetrisation": method},
+        fixture_database.add_run("symmetrisation_free",
+                                 {"mach": "mach_1", "symmetrisation": method},
                                  job_id=job_id + "-free")
     result = analysis.symmetrisations(fixture_database.open())
     order = ["arithmetic", "geometric", "harmonic", "kernel_average"]
