@@ -55,8 +55,9 @@ class FixtureDatabase:
         self.job_numbers = itertools.count(1)
 
     def add_run(self, campaign, coordinates, drag=None, status="done", wall_time_s=10.0,
-                job_id=None, clump=None):
-        """One run of a campaign at the given grid coordinates; returns its job id."""
+                job_id=None, clump=None, snapshots=()):
+        """One run of a campaign at the given grid coordinates, its record listing the given
+        snapshot files (for the test to write into run_directory); returns its job id."""
         job_id = job_id or f"job{next(self.job_numbers):04d}"
         self.connection.execute(
             "INSERT OR IGNORE INTO campaigns (name, spec_json, created_at) VALUES (?, '{}', ?)",
@@ -70,24 +71,46 @@ class FixtureDatabase:
             "INSERT INTO campaign_jobs (campaign, job_id, coordinates_json) VALUES (?, ?, ?)",
             (campaign, job_id, json.dumps(coordinates)))
         if status == "done":
-            result = {"drag": drag or drag_record(), "snapshots": [],
+            result = {"drag": drag or drag_record(), "snapshots": list(snapshots),
                       "initial_conditions": {"removed_medium_particles": 1,
                                              "clump": clump or {"half_mass_radius": 0.04,
                                                                 "radius": 0.06}}}
             self.connection.execute(
                 "INSERT INTO results (job_id, solver_version, result_json, wall_time_s) "
                 "VALUES (?, ?, ?, ?)", (job_id, SOLVER_VERSION, json.dumps(result), wall_time_s))
-            directory = self.path.parent / "runs" / job_id / "run"
+            directory = self.run_directory(job_id)
             directory.mkdir(parents=True)
             (directory / "resolved.json").write_text(json.dumps(
                 {"sph": {"h_min": 0.025}, "initial_conditions": {"medium": {"temperature": 1e7}}}))
         self.connection.commit()
         return job_id
 
+    def run_directory(self, job_id):
+        return self.path.parent / "runs" / job_id / "run"
+
     def open(self):
         """The database as the study's loaders read it."""
         from remora_study import loading
         return loading.Database(self.path)
+
+
+def write_clump_snapshot(file, offsets_mpc, mass_msun=1e9, box_mpc=2.0):
+    """A snapshot of clump particles (Phase 1) at the given offsets (Mpc) from the box centre,
+    in the layout and units remora writes (a Units group in cgs; here Mpc, Msun and km/s)."""
+    import h5py
+    import numpy as np
+    from remora_study.measurements import KM_CM, MPC_CM, SOLAR_MASS_G
+    positions = np.asarray(offsets_mpc, dtype=float) + box_mpc / 2
+    with h5py.File(file, "w") as snapshot:
+        snapshot.create_group("Header").attrs["BoxSize"] = box_mpc
+        units = snapshot.create_group("Units").attrs
+        units["Unit length in cgs (U_L)"] = MPC_CM
+        units["Unit mass in cgs (U_M)"] = SOLAR_MASS_G
+        units["Unit time in cgs (U_t)"] = MPC_CM / KM_CM
+        gas = snapshot.create_group("PartType0")
+        gas["Coordinates"] = positions
+        gas["Masses"] = np.full(len(positions), mass_msun)
+        gas["Phase"] = np.ones(len(positions))
 
 
 @pytest.fixture

@@ -1,10 +1,11 @@
 """The report's analysis (remora_study/analysis.py) on hand-made runs with known answers."""
 import math
 
+import numpy as np
 import pytest
 
 from conftest import drag_record
-from remora_study import analysis
+from remora_study import analysis, markdown, prose
 
 MACH_NUMBERS = (0.33, 0.5, 1.0, 2.0)
 H_IJ = 0.05  # Mpc
@@ -114,3 +115,38 @@ def test_sections_without_their_runs_analyse_to_nothing(fixture_database):
     for section in (analysis.density, analysis.mach, analysis.symmetrisations, analysis.profile):
         assert section(database) is None
     assert analysis.scheme_choices(database)["rows"] == []
+
+
+def add_clump_pair(database, diffuse_force):
+    """A compact clump (particles within 0.02 Mpc of its centre) and a diffuse one (within
+    0.06 Mpc), each at constant velocity with a drag of 1e35 dyne and diffuse_force."""
+    from conftest import write_clump_snapshot
+    rng = np.random.default_rng(1)
+    for law, spread, force, half_mass in (("spline", 0.02, 1e35, 0.01),
+                                          ("repulsive", 0.06, diffuse_force, 0.03)):
+        job_id = database.add_run("clump_profile", {"seed": 1, "gravity_law": law},
+                                  drag=drag_record(force=force),
+                                  clump={"half_mass_radius": half_mass, "radius": spread},
+                                  snapshots=["snapshot_0000.hdf5", "snapshot_0001.hdf5"])
+        offsets = rng.uniform(-spread, spread, size=(20, 3))
+        for name in ("snapshot_0000.hdf5", "snapshot_0001.hdf5"):
+            write_clump_snapshot(database.run_directory(job_id) / name, offsets)
+
+
+@pytest.mark.parametrize("diffuse_force, verdict", [(0.8e35, "lowers"), (1.2e35, "raises")])
+def test_spreading_the_clump_lowers_or_raises_the_drag_by_its_ratio(
+        fixture_database, tmp_path, diffuse_force, verdict):
+    add_clump_pair(fixture_database, diffuse_force)
+    result = analysis.profile(fixture_database.open())
+    assert result["verdict"] == verdict
+    document = markdown.Document(tmp_path, tmp_path / "REPORT.md")
+    prose.profile(document, result)
+    assert f"Spreading the clump {verdict} the drag here." in "".join(document.lines)
+    assert any(line.startswith("This disagrees with the study.")
+               for line in document.lines) == (verdict == "raises")
+    assert math.isclose(result["drag_ratio"][0], diffuse_force / 1e35)
+    assert math.isclose(result["half_mass_growth"], 3.0)
+    end = result["rows"][-1]
+    assert end["snapshot"] == "end"
+    assert end["areas"]["diffuse"] > end["areas"]["compact"] > 0
+    assert math.isclose(end["radii"]["compact"], math.sqrt(end["areas"]["compact"] / math.pi))
