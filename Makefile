@@ -81,7 +81,7 @@ fuzz: deps
 	$(FUZZ_BUILD)/fuzz/scene_fuzzer $(call fuzz_options,scene) $(FUZZ_BUILD)/corpus/scene \
 		fuzz/corpus/scene solver/scenes tests/fixtures
 	$(FUZZ_BUILD)/fuzz/campaign_spec_fuzzer $(call fuzz_options,campaign_spec) \
-		$(FUZZ_BUILD)/corpus/campaign fuzz/corpus/campaign campaign/specs tests/fixtures/campaigns
+		$(FUZZ_BUILD)/corpus/campaign fuzz/corpus/campaign study/campaigns tests/fixtures/campaigns
 	$(FUZZ_BUILD)/fuzz/ic_file_fuzzer $(call fuzz_options,ic_file) $(FUZZ_BUILD)/corpus/ic_file \
 		fuzz/corpus/ic_file
 	$(FUZZ_BUILD)/fuzz/result_ingest_fuzzer $(call fuzz_options,result_ingest) \
@@ -91,14 +91,14 @@ fuzz: deps
 vectorisation: build
 	bench/vectorisation_report.sh $(BUILD_DIR) results/vectorisation.md
 
-# The main job: the Sod check, every campaign of the study (campaign/specs/), the tables, the
+# The main job: the Sod check, every campaign of the study (study/campaigns/), the tables, the
 # figures and the report, all from scratch into results/ (the database and runs stay out of
 # git). QUICK=1 runs one seed and three Mach points per medium into results/quick/ instead.
 PYTHON := /usr/bin/python3
 CAMPAIGN := $(BUILD_DIR)/campaign/campaign
 # Each campaign of the study runs under the study's h rule (neighbour_count), and those the
 # report's "The smoothing-length rule" compares also under the kernel-weighted count, through
-# their *_weighted_count twins (campaign/specs/, "extends").
+# their *_weighted_count twins (study/campaigns/, "extends").
 RULE_CAMPAIGNS := table2 table3 mach_scan symmetrisation symmetrisation_free clump_profile
 STUDY_CAMPAIGNS := $(foreach spec,$(RULE_CAMPAIGNS),$(spec) $(spec)_weighted_count) scheme_choices
 ifdef QUICK

@@ -26,7 +26,7 @@ using namespace remora::campaign;
 // run and plan take the same options: a plan shows what the same run would do.
 void add_run_options(CLI::App& command, RunOptions& options) {
     command
-        .add_option("spec", options.spec, "Campaign JSON (a bare name looks in campaign/specs/)")
+        .add_option("spec", options.spec, "Campaign JSON (a bare name looks in study/campaigns/)")
         ->required();
     command.add_option("--jobs", options.jobs, "Solver processes at once (default: the spec's)");
     command.add_flag("--rerun-stale", options.rerun_stale,

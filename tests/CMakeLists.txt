@@ -43,7 +43,7 @@ gtest_discover_tests(campaign_tests TEST_FILTER Slurm* TEST_LIST campaign_slurm_
 target_link_libraries(campaign_tests PRIVATE remora_campaign)
 target_compile_definitions(campaign_tests PRIVATE
   REMORA_CAMPAIGN_BINARY="$<TARGET_FILE:campaign>"
-  REMORA_CAMPAIGN_SPECS_DIR="${PROJECT_SOURCE_DIR}/campaign/specs")
+  REMORA_CAMPAIGN_SPECS_DIR="${PROJECT_SOURCE_DIR}/study/campaigns")
 add_dependencies(campaign_tests campaign)
 
 # The snapshot as a user's Python sees it.

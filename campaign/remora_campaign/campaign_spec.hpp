@@ -45,7 +45,7 @@ struct Job {
     nlohmann::json scene; // resolved and canonical
 };
 
-// A bare name that is not a file here is looked up in campaign/specs/.
+// A bare name that is not a file here is looked up in study/campaigns/.
 std::filesystem::path find_campaign_file(const std::string& name);
 
 // Throws remora::SpecError naming the file, the field and the reason.
