@@ -4,6 +4,7 @@ add_library(remora_campaign STATIC ${campaign_sources})
 target_include_directories(remora_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(remora_campaign PRIVATE
   REMORA_CAMPAIGN_SPECS_DIR="${PROJECT_SOURCE_DIR}/study/campaigns"
+  REMORA_STUDY_PRESETS_FILE="${PROJECT_SOURCE_DIR}/study/presets.json"
   REMORA_CAMPAIGN_TEMPLATES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/templates")
 target_link_libraries(remora_campaign PUBLIC remora_solver SQLite::SQLite3)
 

@@ -62,7 +62,8 @@ std::string identify(const nlohmann::json& scene, const std::string& source,
 // The paths a spec writes relative to its own file, as JSON pointers.
 const std::vector<nlohmann::json::json_pointer>& relative_path_fields() {
     static const std::vector<nlohmann::json::json_pointer> fields = {
-        nlohmann::json::json_pointer("/base_scene"), nlohmann::json::json_pointer("/table/paper")};
+        nlohmann::json::json_pointer("/base_scene"), nlohmann::json::json_pointer("/presets"),
+        nlohmann::json::json_pointer("/table/paper")};
     return fields;
 }
 
@@ -117,6 +118,9 @@ CampaignSpec load_campaign(const fs::path& file) {
     spec.slurm = slurm_resources_from(document);
     if (spec.slurm.time.empty()) spec.slurm.time = slurm_time_limit(spec.timeout_s);
     const fs::path directory = fs::absolute(file).parent_path();
+    spec.presets = load_presets(document.contains("presets")
+                                    ? directory / document.at("presets").get<std::string>()
+                                    : default_presets_file());
     const fs::path base_file = directory / document.at("base_scene").get<std::string>();
     nlohmann::json base = nlohmann::json(load_scene(base_file));
     if (document.contains("overrides"))
@@ -157,7 +161,7 @@ CampaignSpec load_campaign(const fs::path& file) {
 std::vector<Job> expand_jobs(const CampaignSpec& spec) {
     std::vector<GridPoint> points;
     try {
-        points = expand(spec.base_scene, spec.axes, spec.zip);
+        points = expand(spec.presets, spec.base_scene, spec.axes, spec.zip);
     } catch (const std::invalid_argument& error) {
         throw SpecError(spec.file.string() + ": at /axes: " + error.what());
     }

@@ -30,6 +30,7 @@ struct CampaignSpec {
     std::filesystem::path file;
     nlohmann::json document;   // as written, for the database
     nlohmann::json base_scene; // resolved, overrides applied
+    Presets presets;           // the spec's "presets" file, else study/presets.json
     std::vector<Axis> axes;
     bool zip = false;
     int jobs = 2;

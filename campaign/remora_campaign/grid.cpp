@@ -47,39 +47,31 @@ void scale_particles(json& scene, const Axis& axis, const std::string& pointer, 
     particles = std::llround(particles.get<double>() * factor);
 }
 
-// Table 1 of the study: the slow clump moves at 500 km/s and the fast one at 1000 km/s; the hot
-// medium is at 1e7 K and the very hot one at 1e8 K.
-struct Regime {
-    double medium_temperature;
-    double clump_speed;
-};
-
-const std::map<std::string, Regime, std::less<>>& regimes() {
-    static const std::map<std::string, Regime, std::less<>> table = {
-        {"mach_1/3", {1e8, 500.0}}, {"mach_1", {1e7, 500.0}}, {"mach_2", {1e7, 1000.0}}};
-    return table;
+// The entry a named preset's value names, or a failure that lists the names there are.
+template <typename Entry>
+const Entry& named_entry(const std::map<std::string, Entry, std::less<>>& table, const Axis& axis,
+                         const std::string& kind, const json& value) {
+    const auto found = value.is_string() ? table.find(value.get<std::string>()) : table.end();
+    if (found != table.end()) return found->second;
+    std::string known;
+    for (const auto& entry : table)
+        known += (known.empty() ? "" : ", ") + entry.first;
+    fail(axis, "unknown " + kind + " " + value.dump() + " (known: " + known + ")");
 }
 
-void apply_regime(json& scene, const Axis& axis, const json& value) {
-    const auto found =
-        value.is_string() ? regimes().find(value.get<std::string>()) : regimes().end();
-    if (found == regimes().end())
-        fail(axis, "unknown regime " + value.dump() + " (known: mach_1/3, mach_1, mach_2)");
-    const Regime& regime = found->second;
-    set_field(scene, axis, "/initial_conditions/medium/temperature", regime.medium_temperature);
+// Table 1 of the study: a clump speed and a medium temperature (the presets file's numbers),
+// the clump moving along +x as the brief sets it off.
+void apply_regime(const Presets& presets, json& scene, const Axis& axis, const json& value) {
+    const Regime& regime = named_entry(presets.regimes, axis, "regime", value);
+    set_field(scene, axis, "/initial_conditions/medium/temperature", regime.medium_temperature_k);
     set_field(scene, axis, "/initial_conditions/clump/velocity",
-              json::array({regime.clump_speed, 0.0, 0.0}));
+              json::array({regime.clump_speed_km_s, 0.0, 0.0}));
 }
 
-// The study's two media (Table 1): "hot" at 1e7 K and "very hot" at 1e8 K.
-void apply_medium(json& scene, const Axis& axis, const json& value) {
-    static const std::map<std::string, double, std::less<>> temperatures = {{"hot", 1e7},
-                                                                            {"very_hot", 1e8}};
-    const auto found =
-        value.is_string() ? temperatures.find(value.get<std::string>()) : temperatures.end();
-    if (found == temperatures.end())
-        fail(axis, "unknown medium " + value.dump() + " (known: hot, very_hot)");
-    set_field(scene, axis, "/initial_conditions/medium/temperature", found->second);
+// The study's two media (Table 1), by temperature.
+void apply_medium(const Presets& presets, json& scene, const Axis& axis, const json& value) {
+    set_field(scene, axis, "/initial_conditions/medium/temperature",
+              named_entry(presets.medium_temperatures_k, axis, "medium", value));
 }
 
 double sound_speed_of_medium(json& scene, const Axis& axis) {
@@ -92,11 +84,31 @@ double sound_speed_of_medium(json& scene, const Axis& axis) {
                                  units::internal_energy_from_temperature(temperature, mu, gamma));
 }
 
+void scale_time(json& time, const Axis& axis, const std::string& pointer, double factor) {
+    if (!time.is_number())
+        fail(axis, "the time " + time.dump() + " at " + pointer + " is not a number");
+    time = time.get<double>() * factor;
+}
+
+// The presets' times of the run, each a number or an array of them, times factor.
+void scale_times(const Presets& presets, json& scene, const Axis& axis, double factor) {
+    for (const std::string& pointer : presets.mach_scaled_times) {
+        if (!scene.contains(json::json_pointer(pointer))) continue;
+        json& field = existing_field(scene, axis, pointer);
+        if (!field.is_array()) {
+            scale_time(field, axis, pointer, factor);
+            continue;
+        }
+        for (auto& time : field)
+            scale_time(time, axis, pointer, factor);
+    }
+}
+
 // Figs. 2-3: the clump's speed set to a Mach number of the medium (as the point has it so
 // far, so a medium axis goes first), along its base direction. The run's times scale by the
 // ratio of the speeds, so that every point travels the distances the base scene does: the
 // same transient, and the same path short of the clump's own wake.
-void apply_mach_number(json& scene, const Axis& axis, const json& value) {
+void apply_mach_number(const Presets& presets, json& scene, const Axis& axis, const json& value) {
     const double mach = positive_factor(axis, value);
     json& velocity = existing_field(scene, axis, "/initial_conditions/clump/velocity");
     const double base_speed =
@@ -105,26 +117,17 @@ void apply_mach_number(json& scene, const Axis& axis, const json& value) {
     const double speed = mach * sound_speed_of_medium(scene, axis);
     for (auto& component : velocity)
         component = component.get<double>() * speed / base_speed;
-    const double time_factor = base_speed / speed;
-    for (const char* pointer : {"/integrator/t_end", "/measurement/transient",
-                                "/measurement/early_duration", "/measurement/local_window"})
-        if (scene.contains(json::json_pointer(pointer))) {
-            json& time = existing_field(scene, axis, pointer);
-            time = time.get<double>() * time_factor;
-        }
-    if (scene.contains(json::json_pointer("/output/snapshot_times")))
-        for (auto& time : existing_field(scene, axis, "/output/snapshot_times"))
-            time = time.get<double>() * time_factor;
+    scale_times(presets, scene, axis, base_speed / speed);
 }
 
 // Table 2: more, lighter hot particles at the same mass density.
-void apply_n_hot_factor(json& scene, const Axis& axis, const json& value) {
+void apply_n_hot_factor(const Presets&, json& scene, const Axis& axis, const json& value) {
     scale_particles(scene, axis, "/initial_conditions/medium/particles",
                     positive_factor(axis, value));
 }
 
 // Table 3: a denser medium of particles of the same mass, so the count grows with the density.
-void apply_rho_hot_factor(json& scene, const Axis& axis, const json& value) {
+void apply_rho_hot_factor(const Presets&, json& scene, const Axis& axis, const json& value) {
     const double factor = positive_factor(axis, value);
     scale_particles(scene, axis, "/initial_conditions/medium/particles", factor);
     json& overdensity = existing_field(scene, axis, "/initial_conditions/medium/overdensity");
@@ -132,7 +135,7 @@ void apply_rho_hot_factor(json& scene, const Axis& axis, const json& value) {
 }
 
 // One seed for every random draw, so that a seed axis gives independent realisations.
-void apply_seed(json& scene, const Axis& axis, const json& value) {
+void apply_seed(const Presets&, json& scene, const Axis& axis, const json& value) {
     if (!value.is_number_integer() || value < 0)
         fail(axis, "the seed " + value.dump() + " is not a non-negative integer");
     for (const char* pointer :
@@ -142,33 +145,13 @@ void apply_seed(json& scene, const Axis& axis, const json& value) {
 
 bool is_preset_point(const json& value);
 
-// Named groups of scheme settings, as JSON pointers into the scene. "paper" is the study's
-// (the scenes' own values); "reference" the highest fidelity that speed_vs_error measures
-// against; "fast" the cheapest single change whose Mach 1 drag stayed within the reference's
-// seed-to-seed scatter (Courant 0.6: within 0.2% of the paper settings on each of three
-// seeds, 2.7% from the reference on average against an 11% scatter, at 1.41x their speed;
-// the h tolerance changed the cost by under 2%, a skin of 0.4 by 4%), and whose Sod errors
-// matched the paper settings' (results/speed_vs_error.md).
-const std::map<std::string, json, std::less<>>& named_settings() {
-    static const std::map<std::string, json, std::less<>> table = {
-        {"paper", json::object()},
-        {"reference",
-         {{"/integrator/courant", 0.15},
-          {"/sph/h_tolerance", 1e-8},
-          {"/gravity/type", "periodic"}}},
-        {"fast", {{"/integrator/courant", 0.6}}}};
-    return table;
-}
-
-// A named group of settings, or an object of JSON pointers -> values for one-at-a-time
-// variations of them.
-void apply_settings(json& scene, const Axis& axis, const json& value) {
+// A named group of scheme settings from the presets (the study's "paper", "reference" and
+// "fast", whose reasons the presets file gives), or an object of JSON pointers -> values for
+// one-at-a-time variations of them.
+void apply_settings(const Presets& presets, json& scene, const Axis& axis, const json& value) {
     const json* pointers = &value;
     if (value.is_string()) {
-        const auto named = named_settings().find(value.get<std::string>());
-        if (named == named_settings().end())
-            fail(axis, "unknown settings " + value.dump() + " (paper, reference or fast)");
-        pointers = &named->second;
+        pointers = &named_entry(presets.settings, axis, "settings", value);
     } else if (!is_preset_point(value)) {
         fail(axis,
              "settings " + value.dump() + " are neither a name nor an object of JSON pointers");
@@ -177,9 +160,9 @@ void apply_settings(json& scene, const Axis& axis, const json& value) {
         set_field(scene, axis, pointer, member);
 }
 
-using Preset = std::function<void(json&, const Axis&, const json&)>;
+using Preset = std::function<void(const Presets&, json&, const Axis&, const json&)>;
 
-const std::map<std::string, Preset, std::less<>>& presets() {
+const std::map<std::string, Preset, std::less<>>& preset_table() {
     static const std::map<std::string, Preset, std::less<>> table = {
         {"regime", apply_regime},
         {"medium", apply_medium},
@@ -198,9 +181,9 @@ bool is_preset_point(const json& value) {
     return true;
 }
 
-void apply(json& scene, const Axis& axis, const json& value) {
-    if (const auto preset = presets().find(axis.path); preset != presets().end()) {
-        preset->second(scene, axis, value);
+void apply(const Presets& presets, json& scene, const Axis& axis, const json& value) {
+    if (const auto preset = preset_table().find(axis.path); preset != preset_table().end()) {
+        preset->second(presets, scene, axis, value);
     } else if (is_preset_point(value)) {
         for (const auto& [pointer, member] : value.items())
             set_field(scene, axis, axis.path + pointer, member);
@@ -242,44 +225,47 @@ std::vector<std::size_t> cross_indices(const std::vector<Axis>& axes, std::size_
     return indices;
 }
 
-GridPoint make_point(const json& base_scene, const std::vector<Axis>& axes,
+GridPoint make_point(const Presets& presets, const json& base_scene, const std::vector<Axis>& axes,
                      const std::vector<std::size_t>& indices) {
     GridPoint point{json::object(), base_scene};
     for (std::size_t i = 0; i < axes.size(); ++i) {
         const json& value = axes[i].values[indices[i]];
-        apply(point.scene, axes[i], value);
+        apply(presets, point.scene, axes[i], value);
         point.coordinates[axes[i].name] = value;
     }
     return point;
 }
 
-std::vector<GridPoint> expand_cross(const json& base_scene, const std::vector<Axis>& axes) {
+std::vector<GridPoint> expand_cross(const Presets& presets, const json& base_scene,
+                                    const std::vector<Axis>& axes) {
     std::size_t count = 1;
     for (const Axis& axis : axes)
         count *= axis.values.size();
     std::vector<GridPoint> points;
     points.reserve(count);
     for (std::size_t point = 0; point < count; ++point)
-        points.push_back(make_point(base_scene, axes, cross_indices(axes, point)));
+        points.push_back(make_point(presets, base_scene, axes, cross_indices(axes, point)));
     return points;
 }
 
-std::vector<GridPoint> expand_zip(const json& base_scene, const std::vector<Axis>& axes) {
+std::vector<GridPoint> expand_zip(const Presets& presets, const json& base_scene,
+                                  const std::vector<Axis>& axes) {
     check_zip_lengths(axes);
     const std::size_t count = axes.empty() ? 1 : axes.front().values.size();
     std::vector<GridPoint> points;
     points.reserve(count);
     for (std::size_t point = 0; point < count; ++point)
         points.push_back(
-            make_point(base_scene, axes, std::vector<std::size_t>(axes.size(), point)));
+            make_point(presets, base_scene, axes, std::vector<std::size_t>(axes.size(), point)));
     return points;
 }
 
 } // namespace
 
-std::vector<GridPoint> expand(const json& base_scene, const std::vector<Axis>& axes, bool zip) {
+std::vector<GridPoint> expand(const Presets& presets, const json& base_scene,
+                              const std::vector<Axis>& axes, bool zip) {
     check_axes(axes);
-    return zip ? expand_zip(base_scene, axes) : expand_cross(base_scene, axes);
+    return zip ? expand_zip(presets, base_scene, axes) : expand_cross(presets, base_scene, axes);
 }
 
 } // namespace remora::campaign

@@ -1,5 +1,7 @@
 #pragma once
 // A campaign's grid: named axes over a resolved base scene, expanded into one scene per point.
+#include "remora_campaign/presets.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <string>
@@ -14,12 +16,18 @@ namespace remora::campaign {
 //   written together, e.g. path "/initial_conditions/medium" with
 //   {"/particles": 26000, "/overdensity": 20};
 // - or the name of a preset, which turns each value into several edits:
-//   - "regime": "mach_1/3", "mach_1" or "mach_2" (Table 1 of the study) sets the medium's
-//     temperature and the clump's velocity (along +x), and nothing else;
+//   - "regime": a name of the presets' regimes (the study's mach_1/3, mach_1 and mach_2,
+//     Table 1) sets the medium's temperature and the clump's velocity (along +x), and nothing
+//     else;
+//   - "medium": a name of the presets' media (hot, very_hot) sets the medium's temperature;
+//   - "mach_number" M: the clump's speed M times the medium's sound speed, along its base
+//     direction, and the presets' scaled times by the ratio of the base speed to the new one;
 //   - "n_hot_factor" f (Table 2): the medium's particle count times f at fixed overdensity;
 //   - "rho_hot_factor" f (Table 3): the medium's particle count and overdensity both times f,
 //     so the particle mass is unchanged;
-//   - "seed" s: the scene's, the glass's and the clump's seeds all set to s.
+//   - "seed" s: the scene's, the glass's and the clump's seeds all set to s;
+//   - "settings": a name of the presets' settings (paper, reference, fast), or an object of
+//     JSON pointers -> values, written into the scene.
 // Every pointer must already exist in the scene: the base is the fully resolved scene, so a
 // missing field is a misspelling, not something to create.
 struct Axis {
@@ -40,7 +48,7 @@ struct GridPoint {
 // Throws std::invalid_argument, naming the axis, for an axis with no values, a repeated axis
 // name, a pointer the scene lacks, a value a preset does not accept, or, with zip, axes of
 // different lengths.
-std::vector<GridPoint> expand(const nlohmann::json& base_scene, const std::vector<Axis>& axes,
-                              bool zip = false);
+std::vector<GridPoint> expand(const Presets& presets, const nlohmann::json& base_scene,
+                              const std::vector<Axis>& axes, bool zip = false);
 
 } // namespace remora::campaign

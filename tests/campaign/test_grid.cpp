@@ -1,4 +1,5 @@
-// Grid expansion: the order of points, zip, the study's presets, and errors that name the axis.
+// Grid expansion: the order of points, zip, the study's presets (study/presets.json), and errors
+// that name the axis.
 #include "remora_campaign/grid.hpp"
 
 #include <gtest/gtest.h>
@@ -14,6 +15,15 @@ using nlohmann::json;
 using remora::campaign::Axis;
 using remora::campaign::expand;
 using remora::campaign::GridPoint;
+using remora::campaign::Presets;
+
+// The study's presets (study/presets.json), read once: these tests check the grid's semantics
+// and, through them, that the shipped presets hold the study's numbers.
+const Presets& study_presets() {
+    static const Presets presets =
+        remora::campaign::load_presets(remora::campaign::default_presets_file());
+    return presets;
+}
 
 // A resolved drag scene as remora::to_json writes it (solver/scenes/drag_mach1.json with every
 // default filled in), written out so these tests need no solver sources.
@@ -73,8 +83,8 @@ bool contains(const std::string& text, const std::string& part) {
 }
 
 TEST(Expand, CrossProductRunsTheFirstAxisSlowest) {
-    const std::vector<GridPoint> points =
-        expand(resolved_drag_scene(), {symmetrisation_axis(), particles_axis()}, false);
+    const std::vector<GridPoint> points = expand(study_presets(), resolved_drag_scene(),
+                                                 {symmetrisation_axis(), particles_axis()}, false);
     ASSERT_EQ(points.size(), 9u);
     const Axis symmetrisation = symmetrisation_axis();
     const Axis particles = particles_axis();
@@ -93,19 +103,20 @@ TEST(Expand, CrossProductLeavesOtherFieldsAlone) {
     json expected = base;
     expected["sph"]["symmetrisation"] = "harmonic";
     expected[medium_particles] = 3000;
-    EXPECT_EQ(expand(base, {symmetrisation_axis(), particles_axis()}).back().scene, expected);
+    EXPECT_EQ(expand(study_presets(), base, {symmetrisation_axis(), particles_axis()}).back().scene,
+              expected);
 }
 
 TEST(Expand, NoAxesGiveTheBaseScene) {
-    const std::vector<GridPoint> points = expand(resolved_drag_scene(), {});
+    const std::vector<GridPoint> points = expand(study_presets(), resolved_drag_scene(), {});
     ASSERT_EQ(points.size(), 1u);
     EXPECT_EQ(points[0].scene, resolved_drag_scene());
     EXPECT_EQ(points[0].coordinates, json::object());
 }
 
 TEST(Expand, ZipPairsTheIthValues) {
-    const std::vector<GridPoint> points =
-        expand(resolved_drag_scene(), {symmetrisation_axis(), particles_axis()}, true);
+    const std::vector<GridPoint> points = expand(study_presets(), resolved_drag_scene(),
+                                                 {symmetrisation_axis(), particles_axis()}, true);
     ASSERT_EQ(points.size(), 3u);
     for (std::size_t i = 0; i < points.size(); ++i) {
         EXPECT_EQ(points[i].scene["sph"]["symmetrisation"], symmetrisation_axis().values[i]);
@@ -117,7 +128,7 @@ TEST(Expand, ZipOfUnequalLengthsThrowsNamingTheAxes) {
     Axis short_axis = particles_axis();
     short_axis.values.pop_back();
     const std::string message = invalid_argument_message([&] {
-        expand(resolved_drag_scene(), {symmetrisation_axis(), short_axis}, true);
+        expand(study_presets(), resolved_drag_scene(), {symmetrisation_axis(), short_axis}, true);
     });
     EXPECT_TRUE(contains(message, "symmetrisation has 3")) << message;
     EXPECT_TRUE(contains(message, "particles has 2")) << message;
@@ -125,7 +136,8 @@ TEST(Expand, ZipOfUnequalLengthsThrowsNamingTheAxes) {
 
 TEST(Expand, RegimePresetSetsTemperatureAndVelocity) {
     const std::vector<GridPoint> points =
-        expand(resolved_drag_scene(), {{"regime", "regime", {"mach_1/3", "mach_1", "mach_2"}}});
+        expand(study_presets(), resolved_drag_scene(),
+               {{"regime", "regime", {"mach_1/3", "mach_1", "mach_2"}}});
     ASSERT_EQ(points.size(), 3u);
     const double temperatures[] = {1e8, 1e7, 1e7};
     const double speeds[] = {500.0, 500.0, 1000.0};
@@ -139,14 +151,15 @@ TEST(Expand, RegimePresetSetsTemperatureAndVelocity) {
 
 TEST(Expand, MediumPresetSetsTheTemperature) {
     const std::vector<GridPoint> points =
-        expand(resolved_drag_scene(), {{"medium", "medium", {"hot", "very_hot"}}});
+        expand(study_presets(), resolved_drag_scene(), {{"medium", "medium", {"hot", "very_hot"}}});
     ASSERT_EQ(points.size(), 2u);
     EXPECT_EQ(points[0].scene[medium_temperature], 1e7);
     EXPECT_EQ(points[1].scene[medium_temperature], 1e8);
-    EXPECT_TRUE(contains(invalid_argument_message([] {
-                             expand(resolved_drag_scene(), {{"medium", "medium", {"warm"}}});
-                         }),
-                         "warm"));
+    EXPECT_TRUE(contains(
+        invalid_argument_message([] {
+            expand(study_presets(), resolved_drag_scene(), {{"medium", "medium", {"warm"}}});
+        }),
+        "warm"));
 }
 
 // The sound speed sqrt(gamma k T / (mu m_p)) from CGS constants, in km/s: about 480 km/s at
@@ -158,7 +171,8 @@ double sound_speed_km_s(double temperature) {
 TEST(Expand, MachNumberPresetSetsTheSpeedAndKeepsTheDistances) {
     const json base = resolved_drag_scene();
     const std::vector<GridPoint> points =
-        expand(base, {{"medium", "medium", {"very_hot"}}, {"mach", "mach_number", {0.5, 2.0}}});
+        expand(study_presets(), base,
+               {{"medium", "medium", {"very_hot"}}, {"mach", "mach_number", {0.5, 2.0}}});
     ASSERT_EQ(points.size(), 2u);
     const json::json_pointer t_end("/integrator/t_end"), transient("/measurement/transient");
     for (const GridPoint& point : points) {
@@ -172,22 +186,54 @@ TEST(Expand, MachNumberPresetSetsTheSpeedAndKeepsTheDistances) {
         EXPECT_NEAR(point.scene["/output/snapshot_times/3"_json_pointer].get<double>() * speed,
                     3.0 * 500.0, 1e-9);
     }
-    EXPECT_TRUE(contains(invalid_argument_message([] {
-                             expand(resolved_drag_scene(), {{"mach", "mach_number", {-1}}});
-                         }),
-                         "-1"));
+    EXPECT_TRUE(contains(
+        invalid_argument_message([] {
+            expand(study_presets(), resolved_drag_scene(), {{"mach", "mach_number", {-1}}});
+        }),
+        "-1"));
+}
+
+// The named values come from the presets alone: other regimes, and only the times listed.
+TEST(Expand, PresetsGiveTheRegimesAndTheScaledTimes) {
+    Presets presets;
+    presets.regimes = {{"warm_crawl", {2e6, 250.0}}};
+    presets.medium_temperatures_k = {{"warm", 2e6}};
+    presets.mach_scaled_times = {"/integrator/t_end"};
+    const GridPoint regime =
+        expand(presets, resolved_drag_scene(), {{"regime", "regime", {"warm_crawl"}}}).at(0);
+    EXPECT_EQ(regime.scene[medium_temperature], 2e6);
+    EXPECT_EQ(regime.scene[clump_velocity], json::array({250.0, 0.0, 0.0}));
+    const GridPoint mach = expand(presets, resolved_drag_scene(),
+                                  {{"medium", "medium", {"warm"}}, {"mach", "mach_number", {1.0}}})
+                               .at(0);
+    const double speed = mach.scene[clump_velocity][0];
+    EXPECT_NEAR(mach.scene["/integrator/t_end"_json_pointer].get<double>() * speed, 3.0 * 500.0,
+                1e-9);
+    EXPECT_EQ(mach.scene["/measurement/transient"_json_pointer], 0.2);
+    EXPECT_EQ(mach.scene["/output/snapshot_times"_json_pointer], json::array({0.0, 1.0, 2.0, 3.0}));
+    const std::string message = invalid_argument_message([&] {
+        expand(presets, resolved_drag_scene(), {{"regime", "regime", {"mach_1"}}});
+    });
+    EXPECT_TRUE(contains(message, "mach_1")) << message;
+    EXPECT_TRUE(contains(message, "known: warm_crawl")) << message;
+    presets.mach_scaled_times = {"/name"};
+    EXPECT_TRUE(
+        contains(invalid_argument_message([&] {
+                     expand(presets, resolved_drag_scene(), {{"mach", "mach_number", {1.0}}});
+                 }),
+                 "/name"));
 }
 
 TEST(Expand, UnknownRegimeThrows) {
     const std::string message = invalid_argument_message([] {
-        expand(resolved_drag_scene(), {{"regime", "regime", {"mach_3"}}});
+        expand(study_presets(), resolved_drag_scene(), {{"regime", "regime", {"mach_3"}}});
     });
     EXPECT_TRUE(contains(message, "mach_3")) << message;
 }
 
 TEST(Expand, NHotFactorScalesParticlesAtFixedOverdensity) {
     const std::vector<GridPoint> points =
-        expand(resolved_drag_scene(), {{"n_hot", "n_hot_factor", {1, 2, 5}}});
+        expand(study_presets(), resolved_drag_scene(), {{"n_hot", "n_hot_factor", {1, 2, 5}}});
     const long particles[] = {13000, 26000, 65000};
     for (std::size_t i = 0; i < points.size(); ++i) {
         EXPECT_EQ(points[i].scene[medium_particles], particles[i]);
@@ -198,7 +244,7 @@ TEST(Expand, NHotFactorScalesParticlesAtFixedOverdensity) {
 
 TEST(Expand, RhoHotFactorScalesParticlesAndOverdensity) {
     const std::vector<GridPoint> points =
-        expand(resolved_drag_scene(), {{"rho_hot", "rho_hot_factor", {1, 2, 5}}});
+        expand(study_presets(), resolved_drag_scene(), {{"rho_hot", "rho_hot_factor", {1, 2, 5}}});
     const long particles[] = {13000, 26000, 65000};
     const double overdensities[] = {10.0, 20.0, 50.0};
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -208,21 +254,24 @@ TEST(Expand, RhoHotFactorScalesParticlesAndOverdensity) {
 }
 
 TEST(Expand, FactorsMustBePositive) {
-    EXPECT_THROW(expand(resolved_drag_scene(), {{"n_hot", "n_hot_factor", {0}}}),
+    EXPECT_THROW(expand(study_presets(), resolved_drag_scene(), {{"n_hot", "n_hot_factor", {0}}}),
                  std::invalid_argument);
-    EXPECT_THROW(expand(resolved_drag_scene(), {{"rho_hot", "rho_hot_factor", {"2"}}}),
-                 std::invalid_argument);
+    EXPECT_THROW(
+        expand(study_presets(), resolved_drag_scene(), {{"rho_hot", "rho_hot_factor", {"2"}}}),
+        std::invalid_argument);
 }
 
 TEST(Expand, SeedPresetSetsEverySeed) {
-    const std::vector<GridPoint> points = expand(resolved_drag_scene(), {{"seed", "seed", {7}}});
+    const std::vector<GridPoint> points =
+        expand(study_presets(), resolved_drag_scene(), {{"seed", "seed", {7}}});
     json expected = resolved_drag_scene();
     expected["seed"] = 7;
     expected["/initial_conditions/medium/glass/seed"_json_pointer] = 7;
     expected["/initial_conditions/clump/seed"_json_pointer] = 7;
     ASSERT_EQ(points.size(), 1u);
     EXPECT_EQ(points[0].scene, expected);
-    EXPECT_THROW(expand(resolved_drag_scene(), {{"seed", "seed", {-1}}}), std::invalid_argument);
+    EXPECT_THROW(expand(study_presets(), resolved_drag_scene(), {{"seed", "seed", {-1}}}),
+                 std::invalid_argument);
 }
 
 TEST(Expand, PresetPointSetsSeveralFieldsTogether) {
@@ -230,7 +279,7 @@ TEST(Expand, PresetPointSetsSeveralFieldsTogether) {
                       "/initial_conditions/medium",
                       {json{{"/particles", 26000}, {"/overdensity", 20.0}},
                        json{{"/particles", 65000}, {"/glass/seed", 3}}}};
-    const std::vector<GridPoint> points = expand(resolved_drag_scene(), {medium});
+    const std::vector<GridPoint> points = expand(study_presets(), resolved_drag_scene(), {medium});
     ASSERT_EQ(points.size(), 2u);
     EXPECT_EQ(points[0].scene[medium_particles], 26000);
     EXPECT_EQ(points[0].scene[medium_overdensity], 20.0);
@@ -242,7 +291,8 @@ TEST(Expand, PresetPointSetsSeveralFieldsTogether) {
 TEST(Expand, SettingsPresetAppliesNamedGroupsAndPointerObjects) {
     const Axis settings{
         "settings", "settings", {"paper", "reference", "fast", json{{"/sph/neighbours", 40}}}};
-    const std::vector<GridPoint> points = expand(resolved_drag_scene(), {settings});
+    const std::vector<GridPoint> points =
+        expand(study_presets(), resolved_drag_scene(), {settings});
     ASSERT_EQ(points.size(), 4u);
     EXPECT_EQ(points[0].scene, resolved_drag_scene()); // the study's own settings
     EXPECT_EQ(points[1].scene["/integrator/courant"_json_pointer], 0.15);
@@ -252,16 +302,17 @@ TEST(Expand, SettingsPresetAppliesNamedGroupsAndPointerObjects) {
     EXPECT_EQ(points[2].scene["/gravity/type"_json_pointer], "clump");
     EXPECT_EQ(points[3].scene["/sph/neighbours"_json_pointer], 40);
     const std::string message = invalid_argument_message([] {
-        expand(resolved_drag_scene(), {{"settings", "settings", {"fastest"}}});
+        expand(study_presets(), resolved_drag_scene(), {{"settings", "settings", {"fastest"}}});
     });
     EXPECT_TRUE(contains(message, "fastest")) << message;
-    EXPECT_THROW(expand(resolved_drag_scene(), {{"settings", "settings", {3}}}),
+    EXPECT_THROW(expand(study_presets(), resolved_drag_scene(), {{"settings", "settings", {3}}}),
                  std::invalid_argument);
 }
 
 TEST(Expand, MissingPointerThrowsNamingAxisAndPointer) {
     const std::string message = invalid_argument_message([] {
-        expand(resolved_drag_scene(), {{"symmetrisation", "/sph/symetrisation", {"geometric"}}});
+        expand(study_presets(), resolved_drag_scene(),
+               {{"symmetrisation", "/sph/symetrisation", {"geometric"}}});
     });
     EXPECT_TRUE(contains(message, "symmetrisation")) << message;
     EXPECT_TRUE(contains(message, "/sph/symetrisation")) << message;
@@ -269,7 +320,7 @@ TEST(Expand, MissingPointerThrowsNamingAxisAndPointer) {
 
 TEST(Expand, MissingPointerInPresetPointThrows) {
     const std::string message = invalid_argument_message([] {
-        expand(resolved_drag_scene(),
+        expand(study_presets(), resolved_drag_scene(),
                {{"medium", "/initial_conditions/medium", {json{{"/particle", 1}}}}});
     });
     EXPECT_TRUE(contains(message, "/initial_conditions/medium/particle")) << message;
@@ -277,15 +328,17 @@ TEST(Expand, MissingPointerInPresetPointThrows) {
 
 TEST(Expand, PathThatIsNeitherPresetNorPointerThrows) {
     const std::string message = invalid_argument_message([] {
-        expand(resolved_drag_scene(), {{"mach", "mach_factor", {1}}});
+        expand(study_presets(), resolved_drag_scene(), {{"mach", "mach_factor", {1}}});
     });
     EXPECT_TRUE(contains(message, "mach_factor")) << message;
 }
 
 TEST(Expand, EmptyOrRepeatedAxesThrow) {
-    EXPECT_THROW(expand(resolved_drag_scene(), {{"empty", "/seed", {}}}), std::invalid_argument);
-    EXPECT_THROW(expand(resolved_drag_scene(), {particles_axis(), particles_axis()}),
+    EXPECT_THROW(expand(study_presets(), resolved_drag_scene(), {{"empty", "/seed", {}}}),
                  std::invalid_argument);
+    EXPECT_THROW(
+        expand(study_presets(), resolved_drag_scene(), {particles_axis(), particles_axis()}),
+        std::invalid_argument);
 }
 
 } // namespace
