@@ -82,7 +82,7 @@ fuzz: deps
 	$(FUZZ_BUILD)/fuzz/scene_fuzzer $(call fuzz_options,scene) $(FUZZ_BUILD)/corpus/scene \
 		fuzz/corpus/scene solver/scenes tests/fixtures
 	$(FUZZ_BUILD)/fuzz/campaign_spec_fuzzer $(call fuzz_options,campaign_spec) \
-		$(FUZZ_BUILD)/corpus/campaign fuzz/corpus/campaign campaign/specs tests/fixtures/campaigns
+		$(FUZZ_BUILD)/corpus/campaign fuzz/corpus/campaign study/campaigns tests/fixtures/campaigns
 	$(FUZZ_BUILD)/fuzz/ic_file_fuzzer $(call fuzz_options,ic_file) $(FUZZ_BUILD)/corpus/ic_file \
 		fuzz/corpus/ic_file
 	$(FUZZ_BUILD)/fuzz/result_ingest_fuzzer $(call fuzz_options,result_ingest) \

@@ -30,6 +30,7 @@ struct CampaignSpec {
     std::filesystem::path file;
     nlohmann::json document;   // as written, for the database
     nlohmann::json base_scene; // resolved, overrides applied
+    Presets presets;           // the spec's "presets" file, else study/presets.json
     std::vector<Axis> axes;
     bool zip = false;
     int jobs = 2;
@@ -45,7 +46,7 @@ struct Job {
     nlohmann::json scene; // resolved and canonical
 };
 
-// A bare name that is not a file here is looked up in campaign/specs/.
+// A bare name that is not a file here is looked up in study/campaigns/.
 std::filesystem::path find_campaign_file(const std::string& name);
 
 // Throws remora::SpecError naming the file, the field and the reason.

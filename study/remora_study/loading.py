@@ -14,11 +14,8 @@ import numpy as np
 from remora_study.measurements import mean_and_scatter
 
 REPOSITORY = Path(__file__).resolve().parents[2]
-# The campaign specs, the paper's tables among them: study/campaigns/, where the study's specs
-# are moving (issue 19), or campaign/specs/ where they have not moved yet.
-CAMPAIGN_DIRECTORY = next((directory for directory in (REPOSITORY / "study" / "campaigns",
-                                                       REPOSITORY / "campaign" / "specs")
-                           if directory.is_dir()), REPOSITORY / "study" / "campaigns")
+# The campaign specs, the paper's tables among them.
+CAMPAIGN_DIRECTORY = REPOSITORY / "study" / "campaigns"
 PAPER_DIRECTORY = CAMPAIGN_DIRECTORY / "paper"
 REGIMES = {"mach_1/3": "1/3", "mach_1": "1", "mach_2": "2"}
 # The four force symmetrisations in the order every table lists them (not the job ids', which
