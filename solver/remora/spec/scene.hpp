@@ -1,7 +1,8 @@
 #pragma once
 // The resolved scene: every field of schemas/scene.schema.json with its default filled in.
 // Defaults live here, in the member initialisers, and nowhere else; the schema's "default"
-// keywords document them for users.
+// keywords document them for users (tests/unit/test_scene_defaults.cpp checks that they agree).
+// Each section's keys in the scene document are listed once, in scene_fields.hpp.
 #include "remora/box.hpp"
 
 #include <nlohmann/json.hpp>
