@@ -37,13 +37,23 @@ std::string read_text(const fs::path& file) {
     return {std::istreambuf_iterator<char>(stream), {}};
 }
 
+// A process's command line; empty for one that exited after /proc was listed (reading its
+// cmdline then fails with ESRCH, which libstdc++ throws as an ios_base::failure).
+std::string command_line_of(const fs::path& process) {
+    try {
+        return read_text(process / "cmdline");
+    } catch (const std::ios_base::failure&) {
+        return {};
+    }
+}
+
 // The pids of the processes whose command line names `directory`: this test's solvers.
 std::set<pid_t> processes_naming(const fs::path& directory) {
     std::set<pid_t> found;
     for (const auto& entry : fs::directory_iterator("/proc")) {
         const std::string name = entry.path().filename().string();
         if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-        std::string command_line = read_text(entry.path() / "cmdline");
+        std::string command_line = command_line_of(entry.path());
         std::replace(command_line.begin(), command_line.end(), '\0', ' ');
         if (command_line.find(directory.string()) != std::string::npos)
             found.insert(static_cast<pid_t>(std::stol(name)));
