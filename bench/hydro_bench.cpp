@@ -3,7 +3,7 @@
 // particle-update and pair interactions per second. The box is a lattice (rho = P = 1) stirred
 // by random velocities of rms Mach 0.1, advanced by its own Courant step: particles move, and
 // Verlet lists are rebuilt as often as the motion needs. A skin of 0 makes every step a cell
-// search, for comparison.
+// search, for comparison. hydro_step_cell_size times the neighbour search's cell side.
 #include "remora/ic/regions.hpp"
 #include "remora/integrate/simulation.hpp"
 
@@ -15,9 +15,11 @@
 
 namespace {
 
-remora::Scene uniform_box_scene(long particle_count, double neighbours, double skin) {
+remora::Scene uniform_box_scene(long particle_count, double neighbours, double skin,
+                                double cell_size) {
     remora::Scene scene;
     scene.sph.neighbour_skin = skin;
+    scene.sph.cell_size = cell_size;
     scene.name = "uniform_box";
     scene.box.size = {1.0, 1.0, 1.0};
     scene.sph.neighbours = neighbours;
@@ -31,12 +33,8 @@ remora::Scene uniform_box_scene(long particle_count, double neighbours, double s
     return scene;
 }
 
-void hydro_step(benchmark::State& state) {
-    const long particle_count = state.range(0);
-    const double neighbours = static_cast<double>(state.range(1));
-    omp_set_num_threads(static_cast<int>(state.range(2)));
-    const double skin = 0.01 * static_cast<double>(state.range(3));
-    const remora::Scene scene = uniform_box_scene(particle_count, neighbours, skin);
+// Steps the stirred box of the scene's particle count and reports the per-update counters.
+void time_steps(benchmark::State& state, long particle_count, const remora::Scene& scene) {
     const auto& spec = std::get<remora::RegionsInitialConditions>(scene.initial_conditions);
     remora::Particles particles = remora::generate_regions(spec, scene.box, 5.0 / 3.0, 7);
     std::mt19937_64 random(11);
@@ -62,12 +60,37 @@ void hydro_step(benchmark::State& state) {
         static_cast<double>(state.iterations());
 }
 
+void hydro_step(benchmark::State& state) {
+    omp_set_num_threads(static_cast<int>(state.range(2)));
+    const double skin = 0.01 * static_cast<double>(state.range(3));
+    const double default_cell_size = remora::SphConfig{}.cell_size;
+    time_steps(state, state.range(0),
+               uniform_box_scene(state.range(0), static_cast<double>(state.range(1)), skin,
+                                 default_cell_size));
+}
+
+void hydro_step_cell_size(benchmark::State& state) {
+    omp_set_num_threads(1);
+    const double skin = 0.01 * static_cast<double>(state.range(1));
+    const double cell_size = 0.01 * static_cast<double>(state.range(2));
+    time_steps(state, state.range(0), uniform_box_scene(state.range(0), 48.0, skin, cell_size));
+}
+
 // N (24^3 and 40^3, whole lattices), N_SPH, threads, skin in percent. The same 30 steps from
 // the same start for every thread count, so that they do the same work. UseRealTime: with
 // OpenMP the CPU time of the main thread misleads.
 BENCHMARK(hydro_step)
     ->ArgsProduct({{13824, 64000}, {48, 58}, {1, 2}, {0, 20}})
     ->ArgNames({"N", "N_SPH", "threads", "skin_percent"})
+    ->Iterations(30)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The cell side (sph.cell_size, in percent of the mean h) at 40^3 particles, 48 neighbours and
+// one thread, with a cell search every step (skin 0) and with the default list (skin 0.2).
+BENCHMARK(hydro_step_cell_size)
+    ->ArgsProduct({{64000}, {0, 20}, {100, 150, 200, 300}})
+    ->ArgNames({"N", "skin_percent", "cell_size_percent"})
     ->Iterations(30)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -40,11 +40,31 @@ namespace {
 // h converged to round-off, so that both runs find the same h whatever their starting points
 // (at the default 1e-6 on the count, the two solves stop one Newton step apart now and then,
 // and the runs then differ by that tolerance: 7e-10 of the box after 40 steps).
-Simulation random_box(double skin) {
+Simulation random_box(double skin, double cell_size = SphConfig{}.cell_size) {
     Scene scene = testing::periodic_box_scene();
     scene.sph.neighbour_skin = skin;
+    scene.sph.cell_size = cell_size;
     scene.sph.h_tolerance = 1e-12;
     return Simulation(scene, testing::random_hot_particles(scene, 2000, 0.3, 5));
+}
+
+// The largest distance between the same particle (by id) in the two runs, in the periodic
+// unit box: each run keeps its particles in its own cell order.
+double largest_displacement(const Simulation& first, const Simulation& second) {
+    const Particles& a = first.particles();
+    const Particles& b = second.particles();
+    std::vector<std::size_t> slot_of_id(a.size() + 1);
+    for (std::size_t k = 0; k < b.size(); ++k)
+        slot_of_id[b.ids()[k]] = k;
+    double largest = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const std::size_t j = slot_of_id[a.ids()[i]];
+        for (const Field field : {Field::position_x, Field::position_y, Field::position_z}) {
+            const double d = std::abs(a[field][i] - b[field][j]);
+            largest = std::max(largest, std::min(d, 1.0 - d));
+        }
+    }
+    return largest;
 }
 
 // 40 steps of a random box with supersonic noise, with the list reused (skin 0.2: 12 cell
@@ -61,21 +81,20 @@ TEST(StepLoop, ReusedListsMatchACellSearchEveryStep) {
     }
     EXPECT_GT(searched.neighbour_list_builds(), 40);
     EXPECT_LT(reused.neighbour_list_builds(), 20);
-    // Each run keeps its particles in its own cell order: compare by id.
-    const Particles& a = reused.particles();
-    const Particles& b = searched.particles();
-    std::vector<std::size_t> slot_of_id(a.size() + 1);
-    for (std::size_t k = 0; k < b.size(); ++k)
-        slot_of_id[b.ids()[k]] = k;
-    double largest = 0.0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        const std::size_t j = slot_of_id[a.ids()[i]];
-        for (const Field field : {Field::position_x, Field::position_y, Field::position_z}) {
-            const double d = std::abs(a[field][i] - b[field][j]);
-            largest = std::max(largest, std::min(d, 1.0 - d)); // periodic unit box
-        }
+    EXPECT_LT(largest_displacement(reused, searched), 1e-13);
+}
+
+// The cell side (sph.cell_size) is a cost setting: cells of 1 and 3 mean h, with the list kept
+// over steps, find the same pairs in another order. Same steps, same bound as above.
+TEST(StepLoop, CellSizeChangesOnlyTheSummationOrder) {
+    Simulation small_cells = random_box(0.2, 1.0), large_cells = random_box(0.2, 3.0);
+    for (int step = 0; step < 40; ++step) {
+        const double dt = large_cells.next_timestep().dt;
+        small_cells.step(dt);
+        large_cells.step(dt);
     }
-    EXPECT_LT(largest, 1e-13);
+    EXPECT_EQ(small_cells.pair_interactions(), large_cells.pair_interactions());
+    EXPECT_LT(largest_displacement(small_cells, large_cells), 1e-13);
 }
 
 // On one thread: cells go to threads dynamically, so with two a thread may meet its first

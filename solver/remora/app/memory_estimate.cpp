@@ -125,11 +125,11 @@ MemoryEstimate simulation_memory(const Scene& scene, const std::vector<Populatio
     }
 
     const double skin_volume = std::pow(1.0 + scene.sph.neighbour_skin, 3);
-    // The first cell search's cells are 1.5 h on a side (no skin), the most the grid makes:
-    // with (4 pi / 3) (2h)^3 n = N neighbours, a population of count particles fills
-    // count / (n (1.5 h)^3) = count 8 (4 pi / 3) / (1.5^3 N) cells.
+    // The first cell search's cells are s = sph.cell_size h on a side (no skin), the most the
+    // grid makes: with (4 pi / 3) (2h)^3 n = N neighbours, a population of count particles
+    // fills count / (n (s h)^3) = count 8 (4 pi / 3) / (s^3 N) cells.
     const double cells_per_neighbour =
-        8.0 * 4.0 / 3.0 * std::numbers::pi / std::pow(cell_size_per_h, 3);
+        8.0 * 4.0 / 3.0 * std::numbers::pi / std::pow(scene.sph.cell_size, 3);
     double cells = 0.0;
     for (const Population& population : populations) {
         const double neighbours =

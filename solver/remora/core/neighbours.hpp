@@ -12,12 +12,6 @@
 
 namespace remora {
 
-// Cell side in units of the mean h (times 1 + skin for a Verlet list's wider reach). Each
-// cell's candidates are gathered once for all its particles: larger cells share that cost
-// more widely, smaller ones scan fewer candidates. 1.5 was the fastest of 1, 1.5, 2 and 3 on a 64
-// 000-particle random box (2026-12-12).
-inline constexpr double cell_size_per_h = 1.5;
-
 class CellGrid {
 public:
     // Bins the particles into cells of side about cell_size (never so many that a tiny size

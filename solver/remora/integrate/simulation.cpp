@@ -95,13 +95,13 @@ void Simulation::rebuild_list() {
     const Box& box = scene_.box;
     // Particles in cell order, so that neighbours sit close in memory; the integrator's state
     // moves with them.
-    grid_.build(particles_, box, cell_size_per_h * mean_smoothing_length());
+    grid_.build(particles_, box, scene_.sph.cell_size * mean_smoothing_length());
     particles_.reorder(grid_.order(), reorder_scratch_);
     half_.reorder(grid_.order(), reorder_scratch_.values);
     bins_.reorder(grid_.order());
     active_.select(particles_.size(), [&](std::size_t i) { return bins_.ends_now(i); });
     const double skin = scene_.sph.neighbour_skin;
-    grid_.build(particles_, box, cell_size_per_h * (1.0 + skin) * mean_smoothing_length());
+    grid_.build(particles_, box, scene_.sph.cell_size * (1.0 + skin) * mean_smoothing_length());
     verlet_.build(particles_, box, grid_, skin);
 }
 

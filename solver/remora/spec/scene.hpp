@@ -65,6 +65,11 @@ struct SphConfig {
     // within 2h can be missing (verlet_list.hpp). A cost setting only: results change by
     // the rounding of a different summation order.
     double neighbour_skin = 0.2;
+    // The neighbour search's cell side in units of the mean h (times 1 + skin for a Verlet
+    // list's wider reach). Each cell's candidates are gathered once for all its particles:
+    // larger cells share that cost more widely, smaller ones scan fewer candidates. A cost
+    // setting only, like the skin; `make bench` times the choices (results/bench.md).
+    double cell_size = 1.5;
     DensityForm density_form = DensityForm::gather;
     Symmetrisation symmetrisation = Symmetrisation::arithmetic;
     ForceForm force_form = ForceForm::symmetrised;

@@ -44,6 +44,7 @@ template <section_of<SphConfig> Self, class Visit> void fields(Self& sph, Visit&
     visit("h_tolerance", sph.h_tolerance);
     visit("h_max_iterations", sph.h_max_iterations);
     visit("neighbour_skin", sph.neighbour_skin);
+    visit("cell_size", sph.cell_size);
     visit("density_form", sph.density_form);
     visit("symmetrisation", sph.symmetrisation);
     visit("force_form", sph.force_form);

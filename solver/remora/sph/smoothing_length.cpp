@@ -221,7 +221,7 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
     const double guess = mean_density_guess(particles, box, config);
     for (auto& value : h)
         value = std::max(value > 0.0 ? value : guess, config.h_min);
-    grid.build(particles, box, cell_size_per_h * mean_of(h));
+    grid.build(particles, box, config.cell_size * mean_of(h));
 
     // Each cell's candidates are gathered once for all its particles; a particle whose root
     // lies beyond the cell's reach searches again on its own.
@@ -272,7 +272,7 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
             }
         });
     if (first_failed < count) report_failure(particles, config, first_failed, failure, step);
-    grid.build(particles, box, cell_size_per_h * mean_of(h));
+    grid.build(particles, box, config.cell_size * mean_of(h));
     return {max_iterations.load()};
 }
 
