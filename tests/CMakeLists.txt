@@ -19,7 +19,7 @@ target_compile_definitions(remora_test_support PRIVATE
   REMORA_SOLVER_BINARY="$<TARGET_FILE:solver>" REMORA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # One executable per suite; ctest labels select them (ctest -L unit is the quick loop). Extra
-# arguments go to gtest_discover_tests.
+# arguments go to gtest_discover_tests; after PROPERTIES, its test properties.
 function(remora_test_suite name label)
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp")
   add_executable(${name}_tests ${sources})
@@ -29,11 +29,17 @@ function(remora_test_suite name label)
     REMORA_SOLVER_BINARY="$<TARGET_FILE:solver>")
   add_dependencies(${name}_tests solver)
   remora_test_compile_options(${name}_tests)
-  gtest_discover_tests(${name}_tests PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60 ${ARGN})
+  cmake_parse_arguments(SUITE "" "" "PROPERTIES" ${ARGN})
+  gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 ${SUITE_UNPARSED_ARGUMENTS}
+                       PROPERTIES LABELS ${label} ${SUITE_PROPERTIES})
 endfunction()
 
 remora_test_suite(unit unit)
-remora_test_suite(physics physics)
+# The physics tests (whole Sod, Sedov and drag runs against exact solutions) run one OpenMP
+# thread each: ctest runs them side by side (make test: -j 2), and two threads each on two
+# cores made the label 1.3x slower to run (4 of them: 37.6 s against 28.7 s, 2026-12-18). The
+# unit and campaign tests keep every thread, so that the parallel loops are still tested.
+remora_test_suite(physics physics PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 remora_test_suite(campaign campaign TEST_FILTER -Slurm*)
 # The Slurm backend's tests (campaign/test_slurm.cpp), labelled slurm: those that need a
 # cluster (tests/slurm/local-cluster.sh start) skip without one, and take turns on it.
