@@ -6,6 +6,7 @@ databases side by side, generated (`make report QUICK=1` runs it when the full d
              --out results/quick/COMPARISON.md
 """
 import argparse
+import json
 import math
 
 from remora_study import analysis, loading, markdown, measurements
@@ -32,6 +33,47 @@ def drag_ratio(database):
     return (*measurements.mean_and_scatter(ratios), len(ratios))
 
 
+# A result record's fields that differ between two runs of one scene by the same arithmetic.
+RUN_FIELDS = ("solver_version", "wall_time_s", "ns_per_particle_update")
+
+
+def key_paths(document, prefix=()):
+    """Every key path of a JSON object, its nested objects' included."""
+    paths = set()
+    for key, value in document.items():
+        paths.add(prefix + (key,))
+        if isinstance(value, dict):
+            paths |= key_paths(value, prefix + (key,))
+    return paths
+
+
+def restricted(document, paths, prefix=()):
+    """The JSON object with only the given key paths."""
+    return {key: restricted(value, paths, prefix + (key,)) if isinstance(value, dict) else value
+            for key, value in document.items() if prefix + (key,) in paths}
+
+
+def same_scene_runs(full, quick):
+    """How many quick runs have a run of the same scene in the full database, and how many of
+    those give the same result record but for RUN_FIELDS. Scenes are compared over the fields
+    both databases' scenes have: a switch added between the two solvers is left out."""
+    full_runs, quick_runs = full.scenes_and_results(), quick.scenes_and_results()
+    shared = (set().union(*(key_paths(scene) for scene, _ in full_runs)) &
+              set().union(*(key_paths(scene) for scene, _ in quick_runs)))
+
+    def scene_key(scene):
+        return json.dumps(restricted(scene, shared), sort_keys=True)
+
+    def measured(record):
+        return {key: value for key, value in record.items() if key not in RUN_FIELDS}
+
+    full_by_scene = {scene_key(scene): record for scene, record in full_runs}
+    matched = [(record, full_by_scene[scene_key(scene)]) for scene, record in quick_runs
+               if scene_key(scene) in full_by_scene]
+    identical = sum(measured(record) == measured(other) for record, other in matched)
+    return {"quick_runs": len(quick_runs), "matched": len(matched), "identical": identical}
+
+
 def job_hours(database):
     jobs, seconds = database.connection.execute(
         "SELECT COUNT(*), SUM(wall_time_s) FROM results").fetchone()
@@ -52,6 +94,10 @@ def main():
     for label, database in (("full", full), ("quick", quick)):
         jobs, hours = job_hours(database)
         lines.append(f"- {label}: {jobs} distinct runs, {hours:.2f} h of single-thread job time.")
+    same = same_scene_runs(full, quick)
+    lines.append(f"- {same['matched']} of the {same['quick_runs']} quick runs have a run of the "
+                 f"same scene in the full database, and {same['identical']} of those give the "
+                 "same result record (all but its " + ", ".join(RUN_FIELDS) + ").")
     lines.append("")
     for name, axis in loading.FACTOR_AXES.items():
         full_cells, quick_cells = table_cells(full, name, axis), table_cells(quick, name, axis)

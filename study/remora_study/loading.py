@@ -93,6 +93,11 @@ class Database:
             "MAX(j.finished_at) FROM campaign_jobs cj JOIN jobs j ON j.id = cj.job_id "
             "WHERE j.status = 'done' GROUP BY cj.campaign ORDER BY cj.campaign").fetchall()
 
+    def scenes_and_results(self):
+        """(resolved scene, result record) of every result, as parsed JSON."""
+        return [(json.loads(scene), json.loads(result)) for scene, result in self.connection.execute(
+            "SELECT j.scene_json, r.result_json FROM jobs j JOIN results r ON r.job_id = j.id")]
+
     def solver_versions(self):
         """The solver versions that made the results, sorted."""
         return sorted({version for (version,) in self.connection.execute(

@@ -55,17 +55,18 @@ class FixtureDatabase:
         self.job_numbers = itertools.count(1)
 
     def add_run(self, campaign, coordinates, drag=None, status="done", wall_time_s=10.0,
-                job_id=None, clump=None, snapshots=()):
-        """One run of a campaign at the given grid coordinates, its record listing the given
-        snapshot files (for the test to write into run_directory); returns its job id."""
+                job_id=None, clump=None, snapshots=(), scene=None):
+        """One run of a campaign at the given grid coordinates (and resolved scene, if given),
+        its record listing the given snapshot files (for the test to write into
+        run_directory); returns its job id."""
         job_id = job_id or f"job{next(self.job_numbers):04d}"
         self.connection.execute(
             "INSERT OR IGNORE INTO campaigns (name, spec_json, created_at) VALUES (?, '{}', ?)",
             (campaign, "2026-12-18T00:00:00.000Z"))
         self.connection.execute(
             "INSERT INTO jobs (id, scene_json, status, solver_version, started_at, finished_at, "
-            "wall_time_s, error_text) VALUES (?, '{}', ?, ?, ?, ?, ?, ?)",
-            (job_id, status, SOLVER_VERSION, "2026-12-18T00:00:00.000Z",
+            "wall_time_s, error_text) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+            (job_id, json.dumps(scene or {}), status, SOLVER_VERSION, "2026-12-18T00:00:00.000Z",
              "2026-12-18T00:01:00.000Z", wall_time_s, None if status == "done" else "broken"))
         self.connection.execute(
             "INSERT INTO campaign_jobs (campaign, job_id, coordinates_json) VALUES (?, ?, ?)",
