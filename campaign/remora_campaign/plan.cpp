@@ -3,6 +3,7 @@
 #include "remora_campaign/progress.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -244,6 +245,13 @@ std::optional<CostEstimate> estimate_cost(const nlohmann::json& scene,
         "like job " + nearest.job_id.substr(0, 12) + " (" + std::to_string(differences) +
             (differences == 1 ? " scene field differs" : " scene fields differ") +
             factor_text("particles", particle_factor) + factor_text("steps", step_factor) + ")"};
+}
+
+double expected_cost(const nlohmann::json& scene, const std::vector<RecordedRun>& runs) {
+    if (const auto estimate = estimate_cost(scene, runs)) return estimate->seconds;
+    const nlohmann::json flat = scene.flatten();
+    return std::pow(named_particles(flat), 4.0 / 3.0) *
+           number_at(flat, "/integrator/t_end").value_or(1.0);
 }
 
 void print_plan(std::ostream& out, const PlanInput& input) {

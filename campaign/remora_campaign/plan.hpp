@@ -52,6 +52,11 @@ struct CostEstimate {
 std::optional<CostEstimate> estimate_cost(const nlohmann::json& scene,
                                           const std::vector<RecordedRun>& runs);
 
+// What a job is expected to cost, to order jobs by: estimate_cost's seconds where the database
+// has a run, else the scene's particles^(4/3) times its t_end (the cost per step grows as N
+// and the step count as 1/h, as N^(1/3)), a relative figure only.
+double expected_cost(const nlohmann::json& scene, const std::vector<RecordedRun>& runs);
+
 struct PlanInput {
     const CampaignSpec& spec;
     const std::vector<Job>& jobs;         // the points, --only applied

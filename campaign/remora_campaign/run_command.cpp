@@ -93,6 +93,20 @@ bool failed(const JobRow& row) {
     return row.status == JobStatus::failed || row.status == JobStatus::timed_out;
 }
 
+// The costliest jobs start first, so that the last to finish are short ones and no worker
+// idles while one long job runs alone (Tables 2 and 3 had ended on a ×5 job for a minute).
+void order_longest_first(Store& store, std::vector<JobToRun>& jobs) {
+    const std::vector<RecordedRun> runs = recorded_runs(store);
+    std::vector<std::pair<double, JobToRun>> costed;
+    for (JobToRun& job : jobs)
+        costed.emplace_back(expected_cost(job.scene, runs), std::move(job));
+    std::stable_sort(costed.begin(), costed.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    jobs.clear();
+    for (auto& [cost, job] : costed)
+        jobs.push_back(std::move(job));
+}
+
 // Only this run's points count: the campaign may hold others, from an --only run or from
 // an earlier version of its spec.
 Work work_to_do(Store& store, const CampaignSpec& spec, const std::vector<Job>& jobs,
@@ -120,6 +134,7 @@ Work work_to_do(Store& store, const CampaignSpec& spec, const std::vector<Job>& 
             work.to_run.push_back({row.id, by_id.at(row.id)->scene});
         }
     }
+    order_longest_first(store, work.to_run);
     return work;
 }
 

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -222,6 +223,25 @@ TEST(CostEstimate, ScalesTheNearestRunByParticlesAndSteps) {
     scene["integrator"]["max_steps"] = 150;
     EXPECT_DOUBLE_EQ(remora::campaign::estimate_cost(scene, runs)->seconds, 20.0 * 2.0 * 0.5);
     EXPECT_FALSE(remora::campaign::estimate_cost(scene, {}).has_value());
+}
+
+// The order jobs start in: a recorded run's estimate where there is one, else particles^(4/3)
+// times t_end, so that a ×5 medium sorts before a ×1 one even in an empty database.
+TEST(ExpectedCost, RanksBiggerAndLongerScenesFirstWithOrWithoutRecordedRuns) {
+    auto scene_of = [](int medium_particles, double t_end) {
+        return nlohmann::json{
+            {"integrator", {{"t_end", t_end}}},
+            {"initial_conditions",
+             {{"medium", {{"particles", medium_particles}}}, {"clump", {{"particles", 100}}}}}};
+    };
+    using remora::campaign::expected_cost;
+    EXPECT_DOUBLE_EQ(expected_cost(scene_of(1000, 2.0), {}), std::pow(1100.0, 4.0 / 3.0) * 2.0);
+    EXPECT_GT(expected_cost(scene_of(5000, 1.0), {}), expected_cost(scene_of(1000, 1.0), {}));
+    EXPECT_GT(expected_cost(scene_of(1000, 3.0), {}), expected_cost(scene_of(1000, 1.0), {}));
+    const std::vector<remora::campaign::RecordedRun> runs = {
+        {"abcdef0123456789", scene_of(1000, 1.0).flatten(), 20.0, 1100.0, 300.0}};
+    EXPECT_DOUBLE_EQ(expected_cost(scene_of(1000, 1.0), runs), 20.0);
+    EXPECT_GT(expected_cost(scene_of(5000, 1.0), runs), expected_cost(scene_of(1000, 1.0), runs));
 }
 
 TEST(ManifestDifferences, NameEachChangedMissingAndUnlistedFile) {

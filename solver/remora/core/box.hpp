@@ -5,6 +5,15 @@
 
 namespace remora {
 
+// Box::separation's minimum image of a difference d along an axis of length L (half = L/2),
+// branch-free so that pair loops over it need not branch: d - 0 is d, and once d > L/2 the
+// exact d - L stays above -L/2, so at most one shift applies. half = infinity shifts nothing.
+inline double minimum_image(double d, double length, double half) {
+    d -= d > half ? length : 0.0;
+    d += d < -half ? length : 0.0;
+    return d;
+}
+
 struct Box {
     std::array<double, 3> size{1.0, 1.0, 1.0};
     bool periodic = true;

@@ -114,19 +114,14 @@ void CandidateBlock::distances_from(const Box& box, double xi, double yi, double
         }
         return;
     }
-    // Branch-free minimum image, so that the loop vectorises; d - L * 0 is d exactly, so this
-    // is the same arithmetic as Box::separation.
+    // Branch-free minimum image, so that the loop vectorises.
     const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
     const double hx = 0.5 * lx, hy = 0.5 * ly, hz = 0.5 * lz;
 #pragma omp simd
     for (std::size_t k = 0; k < count; ++k) {
-        double dx = xi - cx[k], dy = yi - cy[k], dz = zi - cz[k];
-        dx -= dx > hx ? lx : 0.0;
-        dx += dx < -hx ? lx : 0.0;
-        dy -= dy > hy ? ly : 0.0;
-        dy += dy < -hy ? ly : 0.0;
-        dz -= dz > hz ? lz : 0.0;
-        dz += dz < -hz ? lz : 0.0;
+        const double dx = minimum_image(xi - cx[k], lx, hx);
+        const double dy = minimum_image(yi - cy[k], ly, hy);
+        const double dz = minimum_image(zi - cz[k], lz, hz);
         out[k] = dx * dx + dy * dy + dz * dz;
     }
 }
@@ -171,14 +166,26 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
             list.gather_thread[i] = static_cast<std::uint32_t>(thread);
             list.gather_start[i] = indices.size();
             const double support_squared = 4.0 * reach * reach * h[i] * h[i];
-            for (std::size_t k = 0; k < block.index.size(); ++k) {
-                const std::uint32_t j = block.index[k];
-                const double r_squared = block.distance_squared[k];
-                if (r_squared >= support_squared || j == i) continue;
-                indices.push_back(j);
-                scatter_only.push_back(r_squared >= 4.0 * reach * reach * h[j] * h[j]);
+            // Every candidate is written and only the pairs within reach are kept, so that no
+            // branch depends on the distances (a fifth of the candidates are kept).
+            const std::size_t start = indices.size(), candidates = block.index.size();
+            indices.resize(start + candidates);
+            scatter_only.resize(start + candidates);
+            std::uint32_t* __restrict out_index = indices.data() + start;
+            char* __restrict out_scatter_only = scatter_only.data() + start;
+            const std::uint32_t* __restrict candidate = block.index.data();
+            const double* __restrict distance_squared = block.distance_squared.data();
+            std::size_t kept = 0;
+            for (std::size_t k = 0; k < candidates; ++k) {
+                const std::uint32_t j = candidate[k];
+                const double r_squared = distance_squared[k];
+                out_index[kept] = j;
+                out_scatter_only[kept] = r_squared >= 4.0 * reach * reach * h[j] * h[j];
+                kept += (r_squared < support_squared) & (j != i);
             }
-            list.gather_offsets[i + 1] = indices.size() - list.gather_start[i];
+            indices.resize(start + kept);
+            scatter_only.resize(start + kept);
+            list.gather_offsets[i + 1] = kept;
         });
     for (std::size_t i = 0; i < count; ++i)
         list.gather_offsets[i + 1] += list.gather_offsets[i];
@@ -224,13 +231,8 @@ void measure_distances(const Particles& particles, const Box& box, NeighbourList
     list.distances.resize(list.indices.size());
 #pragma omp parallel for schedule(dynamic, 256)
     for (std::size_t i = 0; i < list.size(); ++i)
-        for (std::uint64_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
-            const std::uint32_t j = list.indices[k];
-            const double dx = box.separation(x[i], x[j], 0);
-            const double dy = box.separation(y[i], y[j], 1);
-            const double dz = box.separation(z[i], z[j], 2);
-            list.distances[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
-        }
+        distances_from_particle(x, y, z, i, list.indices.data() + list.offsets[i], list.count(i),
+                                box, list.distances.data() + list.offsets[i]);
 }
 
 void remove_cross_phase_pairs(const Particles& particles, NeighbourList& list) {

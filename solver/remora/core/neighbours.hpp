@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace remora {
@@ -115,6 +116,27 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
 
 // Fills list.distances from the current positions.
 void measure_distances(const Particles& particles, const Box& box, NeighbourList& list);
+
+// out[k] = |x_i - x_j| (minimum image) for j = neighbour[k], k < count: Box::separation's
+// arithmetic, bit for bit, without its branches.
+inline void distances_from_particle(const double* __restrict x, const double* __restrict y,
+                                    const double* __restrict z, std::size_t i,
+                                    const std::uint32_t* __restrict neighbour, std::size_t count,
+                                    const Box& box, double* __restrict out) {
+    const double xi = x[i], yi = y[i], zi = z[i];
+    const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
+    // A shift of L only beyond L/2, and none in an open box.
+    const double none = std::numeric_limits<double>::infinity();
+    const double hx = box.periodic ? 0.5 * lx : none, hy = box.periodic ? 0.5 * ly : none,
+                 hz = box.periodic ? 0.5 * lz : none;
+    for (std::size_t k = 0; k < count; ++k) {
+        const std::uint32_t j = neighbour[k];
+        const double dx = minimum_image(xi - x[j], lx, hx);
+        const double dy = minimum_image(yi - y[j], ly, hy);
+        const double dz = minimum_image(zi - z[j], lz, hz);
+        out[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
+}
 
 // Drops the pairs whose two particles differ in phase (the collisionless-clump control), in
 // place and keeping the order.

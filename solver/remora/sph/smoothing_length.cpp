@@ -2,6 +2,7 @@
 
 #include "remora/core/health.hpp"
 #include "remora/core/kernel.hpp"
+#include "remora/sph/rank_selection.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -120,20 +121,14 @@ double mean_of(const std::vector<double>& values) {
 enum class Outcome { converged, needs_wider_search, failed };
 
 // The study's rule: h is half the distance to the N_SPH-th nearest counted neighbour, then
-// floored. A selection (nth_element) on a copy, so that the distances keep the order of the
-// caller's pair data. The distances hold every particle within 2 h_limit of i, so fewer than
-// N_SPH counted among them means the N_SPH-th lies further out.
+// floored. The selection starts from the last h (rank_selection.hpp) and leaves the distances
+// in the order of the caller's pair data. The distances hold every particle within 2 h_limit of
+// i, so fewer than N_SPH counted among them means the N_SPH-th lies further out.
 Outcome select_within(std::span<const double> distances, std::span<const double> weights,
                       double h_limit, const SphConfig& config, double& h) {
-    thread_local std::vector<double> counted; // reused, never shrunk
-    counted.clear();
-    for (std::size_t k = 0; k < distances.size(); ++k)
-        if (weights.empty() || weights[k] > 0.0) counted.push_back(distances[k]);
     const auto rank = static_cast<std::size_t>(config.neighbours);
-    if (counted.size() < rank) return Outcome::needs_wider_search;
-    const auto nth = counted.begin() + static_cast<std::ptrdiff_t>(rank - 1);
-    std::nth_element(counted.begin(), nth, counted.end());
-    if (0.5 * *nth > h_limit) return Outcome::needs_wider_search;
+    const std::optional<double> nth = nth_smallest(distances, weights, rank, 2.0 * h);
+    if (!nth || 0.5 * *nth > h_limit) return Outcome::needs_wider_search;
     h = std::max(0.5 * *nth, config.h_min);
     return Outcome::converged;
 }
@@ -292,13 +287,8 @@ bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const
     for (std::size_t n = 0; n < count; ++n) {
         const std::size_t i = active[n];
         const std::uint64_t begin = pairs.offsets[i], end = pairs.offsets[i + 1];
-        for (std::uint64_t k = begin; k < end; ++k) {
-            const std::uint32_t j = pairs.indices[k];
-            const double dx = box.separation(x[i], x[j], 0);
-            const double dy = box.separation(y[i], y[j], 1);
-            const double dz = box.separation(z[i], z[j], 2);
-            distance[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
-        }
+        distances_from_particle(x, y, z, i, pairs.indices.data() + begin, end - begin, box,
+                                distance + begin);
         thread_local std::vector<double> weights;
         weighting.collect<std::uint32_t>(i, {pairs.indices.data() + begin, end - begin}, weights);
         int iterations = 0;

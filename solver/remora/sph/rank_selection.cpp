@@ -1,0 +1,56 @@
+#include "remora/sph/rank_selection.hpp"
+
+#include <algorithm>
+#include <vector>
+
+namespace remora {
+
+namespace {
+
+// The selection over every counted distance, when the band misses the rank.
+std::optional<double> select_among_all(std::span<const double> distances,
+                                       std::span<const double> weights, std::size_t rank,
+                                       std::vector<double>& counted) {
+    counted.clear();
+    for (std::size_t k = 0; k < distances.size(); ++k)
+        if (weights.empty() || weights[k] > 0.0) counted.push_back(distances[k]);
+    if (counted.size() < rank) return std::nullopt;
+    const auto nth = counted.begin() + static_cast<std::ptrdiff_t>(rank - 1);
+    std::nth_element(counted.begin(), nth, counted.end());
+    return *nth;
+}
+
+} // namespace
+
+std::optional<double> nth_smallest(std::span<const double> distances,
+                                   std::span<const double> weights, std::size_t rank,
+                                   double guess) {
+    thread_local std::vector<double> scratch; // reused, never shrunk
+    if (rank == 0) return std::nullopt;
+    const double low = guess * (1.0 - rank_band), high = guess * (1.0 + rank_band);
+    const double* __restrict r = distances.data();
+    const double* __restrict weight = weights.data();
+    const std::size_t size = distances.size();
+    if (scratch.size() < size) scratch.resize(size + size / 2);
+    double* __restrict band = scratch.data();
+    // One branch-free pass: each distance is written to the band and kept only when it lies in
+    // [low, high), so that no branch depends on the data.
+    std::size_t below_low = 0, in_band = 0, counted = 0;
+    for (std::size_t k = 0; k < size; ++k) {
+        const std::size_t counts = weights.empty() || weight[k] > 0.0 ? 1 : 0;
+        band[in_band] = r[k];
+        in_band += counts & (r[k] >= low) & (r[k] < high);
+        below_low += counts & (r[k] < low);
+        counted += counts;
+    }
+    if (counted < rank) return std::nullopt;
+    if (!(below_low < rank && rank <= below_low + in_band))
+        return select_among_all(distances, weights, rank, scratch);
+    // The rank-th smallest overall is the (rank - below_low)-th smallest in [low, high).
+    const auto first = scratch.begin();
+    const auto nth = first + static_cast<std::ptrdiff_t>(rank - below_low - 1);
+    std::nth_element(first, nth, first + static_cast<std::ptrdiff_t>(in_band));
+    return *nth;
+}
+
+} // namespace remora
