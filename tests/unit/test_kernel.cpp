@@ -32,6 +32,19 @@ TEST(Kernel, BlendedFormsMatchThePiecewiseOnes) {
     }
 }
 
+// The force loop takes the blended derivative so that it vectorises; the results stay those of
+// the piecewise form only if it gives the same bits, at the pieces' seams too.
+TEST(Kernel, BlendedDerivativeGivesThePiecewiseBits) {
+    for (const double h : {0.0375, 0.3, 1.0})
+        for (int k = 0; k <= 2500; ++k) {
+            const double r = 0.001 * k * h;
+            EXPECT_EQ(kernel::derivative_blended(r, h), kernel::derivative(r, h))
+                << "r = " << r << ", h = " << h;
+        }
+    for (const double q : {1.0, 2.0, std::nextafter(1.0, 0.0), std::nextafter(2.0, 0.0)})
+        EXPECT_EQ(kernel::derivative_blended(q, 1.0), kernel::derivative(q, 1.0)) << "q = " << q;
+}
+
 TEST(Kernel, IntegratesToOne) {
     // Midpoint error is O(dr^2) ~ 1e-8 at 20000 intervals.
     for (const double h : {0.01, 0.3, 1.0, 7.5})

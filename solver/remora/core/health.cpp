@@ -60,6 +60,16 @@ void check_indices(const Particles& particles, long step, std::size_t count, Ind
         const auto& values = particles[field];
         const std::string_view name = field_name(field);
         const bool must_be_positive = field == Field::density || field == Field::smoothing_length;
+        const bool must_not_be_negative = field == Field::internal_energy;
+        // A branch-free scan first (v - v is 0 exactly when v is finite); the loop that names
+        // the particle runs only when it finds something.
+        bool any_bad = false;
+        for (std::size_t n = 0; n < count; ++n) {
+            const double value = values[index_of(n)];
+            any_bad |= (value - value != 0.0) | (must_be_positive & (value <= 0.0)) |
+                       (must_not_be_negative & (value < 0.0));
+        }
+        if (!any_bad) return;
         for (std::size_t n = 0; n < count; ++n) {
             const std::size_t i = index_of(n);
             const double value = values[i];
@@ -68,7 +78,7 @@ void check_indices(const Particles& particles, long step, std::size_t count, Ind
             if (must_be_positive && value <= 0.0)
                 throw NumericalError(ids[i], step, std::string(name),
                                      "is not positive (" + value_text(value) + ")");
-            if (field == Field::internal_energy && value < 0.0)
+            if (must_not_be_negative && value < 0.0)
                 throw NumericalError(ids[i], step, std::string(name),
                                      "is negative (" + value_text(value) + ")");
         }

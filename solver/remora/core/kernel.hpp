@@ -56,4 +56,12 @@ constexpr double derivative(double r, double h) {
     return normalisation * inverse_h4 * shape_derivative(r * inverse_h);
 }
 
+// derivative() with the blended dw/dq, the same bits without a branch: the form the force
+// loop uses, so that it vectorises.
+inline double derivative_blended(double r, double h) {
+    const double inverse_h = 1.0 / h;
+    const double inverse_h4 = inverse_h * inverse_h * inverse_h * inverse_h;
+    return normalisation * inverse_h4 * shape_derivative_blended(r * inverse_h);
+}
+
 } // namespace remora::kernel

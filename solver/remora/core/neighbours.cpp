@@ -66,6 +66,15 @@ void CellGrid::build(const Particles& particles, const Box& box, double cell_siz
         sorted_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
+std::array<double, 3> CellGrid::cell_centre(std::size_t cell) const {
+    const std::array<std::size_t, 3> index{cell / (static_cast<std::size_t>(cells_[1]) * cells_[2]),
+                                           cell / cells_[2] % cells_[1], cell % cells_[2]};
+    std::array<double, 3> centre{};
+    for (int axis = 0; axis < 3; ++axis)
+        centre[axis] = origin_[axis] + (static_cast<double>(index[axis]) + 0.5) * cell_size_[axis];
+    return centre;
+}
+
 void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, std::size_t cell,
                             double radius) {
     const auto& order = grid.order();
@@ -86,18 +95,43 @@ void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, st
     double* __restrict out_y = y.data();
     double* __restrict out_z = z.data();
     const std::uint32_t* __restrict sorted = order.data();
+    // The cells near the cell cover about 2.6 times the volume within radius of its box
+    // (cells of 1.8 h, radius 2.4 h): a candidate further from the box than radius is
+    // dropped here, once for the cell, rather than for each of its particles. The margin
+    // keeps every candidate that rounding could put within radius of a particle of the cell.
+    const Box& box = grid.box();
+    const std::array<double, 3> centre = grid.cell_centre(cell);
+    const std::array<double, 3> half_size = grid.cell_half_size();
+    const double none = std::numeric_limits<double>::infinity();
+    std::array<double, 3> length{}, half_length{};
+    for (int axis = 0; axis < 3; ++axis) {
+        length[axis] = box.size[axis];
+        half_length[axis] = box.periodic ? 0.5 * box.size[axis] : none;
+    }
+    const double kept_radius_squared = radius * radius * (1.0 + 1e-12);
+    auto gap = [&](double coordinate, int axis) {
+        const double offset =
+            minimum_image(coordinate - centre[axis], length[axis], half_length[axis]);
+        return std::max(std::abs(offset) - half_size[axis], 0.0);
+    };
     std::size_t slot = 0;
     grid.for_each_cell_near_cell(cell, radius, [&](std::size_t other) {
         const std::uint32_t end = grid.cell_end(other);
-        for (std::uint32_t k = grid.cell_begin(other); k < end; ++k, ++slot) {
+        for (std::uint32_t k = grid.cell_begin(other); k < end; ++k) {
             const std::uint32_t j = sorted[k];
             out_index[slot] = j;
             out_x[slot] = px[j];
             out_y[slot] = py[j];
             out_z[slot] = pz[j];
+            const double gx = gap(px[j], 0), gy = gap(py[j], 1), gz = gap(pz[j], 2);
+            slot += gx * gx + gy * gy + gz * gz < kept_radius_squared ? 1 : 0;
         }
     });
-    distance_squared.resize(index.size());
+    index.resize(slot);
+    x.resize(slot);
+    y.resize(slot);
+    z.resize(slot);
+    distance_squared.resize(slot);
 }
 
 void CandidateBlock::distances_from(const Box& box, double xi, double yi, double zi) {
@@ -133,6 +167,7 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     const std::size_t count = particles.size();
     const auto threads = static_cast<std::size_t>(omp_get_max_threads());
     list.thread_indices.resize(threads);
+    list.thread_distances.resize(threads);
     list.thread_scatter_only.resize(threads);
     // Room in every thread's buffer for all of the last build's pairs: cells go to threads
     // dynamically, so any thread may take any share, and a share that outgrew its buffer
@@ -140,9 +175,12 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     const std::size_t room = list.indices.size();
     for (std::size_t t = 0; t < threads; ++t) {
         list.thread_indices[t].items.clear();
+        list.thread_distances[t].items.clear();
         list.thread_scatter_only[t].items.clear();
         if (list.thread_indices[t].items.capacity() < room)
             list.thread_indices[t].items.reserve(room + room / 2);
+        if (list.thread_distances[t].items.capacity() < room)
+            list.thread_distances[t].items.reserve(room + room / 2);
         if (list.thread_scatter_only[t].items.capacity() < room)
             list.thread_scatter_only[t].items.reserve(room + room / 2);
     }
@@ -162,6 +200,7 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
         particles, box, grid, radius_of_cell, [&](std::uint32_t i, const CandidateBlock& block) {
             const auto thread = static_cast<std::size_t>(omp_get_thread_num());
             auto& indices = list.thread_indices[thread].items;
+            auto& distances = list.thread_distances[thread].items;
             auto& scatter_only = list.thread_scatter_only[thread].items;
             list.gather_thread[i] = static_cast<std::uint32_t>(thread);
             list.gather_start[i] = indices.size();
@@ -170,8 +209,10 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
             // branch depends on the distances (a fifth of the candidates are kept).
             const std::size_t start = indices.size(), candidates = block.index.size();
             indices.resize(start + candidates);
+            distances.resize(start + candidates);
             scatter_only.resize(start + candidates);
             std::uint32_t* __restrict out_index = indices.data() + start;
+            double* __restrict out_distance = distances.data() + start;
             char* __restrict out_scatter_only = scatter_only.data() + start;
             const std::uint32_t* __restrict candidate = block.index.data();
             const double* __restrict distance_squared = block.distance_squared.data();
@@ -180,10 +221,16 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
                 const std::uint32_t j = candidate[k];
                 const double r_squared = distance_squared[k];
                 out_index[kept] = j;
+                out_distance[kept] = r_squared;
                 out_scatter_only[kept] = r_squared >= 4.0 * reach * reach * h[j] * h[j];
                 kept += (r_squared < support_squared) & (j != i);
             }
+            // The list's distances, the square roots of the kept pairs only. The same bits as
+            // distances_from_particle gives: the candidates' squares are Box::separation's.
+            for (std::size_t k = 0; k < kept; ++k)
+                out_distance[k] = std::sqrt(out_distance[k]);
             indices.resize(start + kept);
+            distances.resize(start + kept);
             scatter_only.resize(start + kept);
             list.gather_offsets[i + 1] = kept;
         });
@@ -204,35 +251,33 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     for (std::size_t i = 0; i < count; ++i)
         list.offsets[i + 1] += list.offsets[i];
     list.indices.resize(list.offsets[count]);
+    list.distances.resize(list.offsets[count]);
     list.cursor.resize(count);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < count; ++i) {
         const auto& indices = list.thread_indices[list.gather_thread[i]].items;
+        const auto& distances = list.thread_distances[list.gather_thread[i]].items;
         const std::uint64_t gathered = list.gather_offsets[i + 1] - list.gather_offsets[i];
-        std::copy_n(indices.begin() + static_cast<std::ptrdiff_t>(list.gather_start[i]), gathered,
-                    list.indices.begin() + static_cast<std::ptrdiff_t>(list.offsets[i]));
+        const auto from = static_cast<std::ptrdiff_t>(list.gather_start[i]);
+        const auto to = static_cast<std::ptrdiff_t>(list.offsets[i]);
+        std::copy_n(indices.begin() + from, gathered, list.indices.begin() + to);
+        std::copy_n(distances.begin() + from, gathered, list.distances.begin() + to);
         list.cursor[i] = list.offsets[i] + gathered;
     }
+    // |r_ji| = |r_ij| bit for bit (the minimum image is odd), so a scatter pair takes the
+    // distance its gather side measured.
     for (std::size_t i = 0; i < count; ++i) {
         const auto& scatter_only = list.thread_scatter_only[list.gather_thread[i]].items;
         const auto& indices = list.thread_indices[list.gather_thread[i]].items;
+        const auto& distances = list.thread_distances[list.gather_thread[i]].items;
         const std::uint64_t gathered = list.gather_offsets[i + 1] - list.gather_offsets[i];
         for (std::uint64_t k = list.gather_start[i]; k < list.gather_start[i] + gathered; ++k)
-            if (scatter_only[k])
-                list.indices[list.cursor[indices[k]]++] = static_cast<std::uint32_t>(i);
+            if (scatter_only[k]) {
+                const std::uint64_t slot = list.cursor[indices[k]]++;
+                list.indices[slot] = static_cast<std::uint32_t>(i);
+                list.distances[slot] = distances[k];
+            }
     }
-    measure_distances(particles, box, list);
-}
-
-void measure_distances(const Particles& particles, const Box& box, NeighbourList& list) {
-    const double* x = particles.data(Field::position_x);
-    const double* y = particles.data(Field::position_y);
-    const double* z = particles.data(Field::position_z);
-    list.distances.resize(list.indices.size());
-#pragma omp parallel for schedule(dynamic, 256)
-    for (std::size_t i = 0; i < list.size(); ++i)
-        distances_from_particle(x, y, z, i, list.indices.data() + list.offsets[i], list.count(i),
-                                box, list.distances.data() + list.offsets[i]);
 }
 
 void remove_cross_phase_pairs(const Particles& particles, NeighbourList& list) {

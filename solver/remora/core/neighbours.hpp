@@ -37,6 +37,13 @@ public:
     std::uint32_t cell_begin(std::size_t cell) const { return cell_start_[cell]; }
     std::uint32_t cell_end(std::size_t cell) const { return cell_start_[cell + 1]; }
 
+    // The centre of a cell's box, and half its sides.
+    std::array<double, 3> cell_centre(std::size_t cell) const;
+    std::array<double, 3> cell_half_size() const {
+        return {0.5 * cell_size_[0], 0.5 * cell_size_[1], 0.5 * cell_size_[2]};
+    }
+    const Box& box() const { return box_; }
+
     // Calls visit(other) for every cell whose box comes within radius of this cell's box.
     template <class VisitCell>
     void for_each_cell_near_cell(std::size_t cell, double radius, VisitCell&& visit) const;
@@ -70,7 +77,7 @@ struct CandidateBlock {
     std::vector<double> x, y, z;
     std::vector<double> distance_squared; // filled by distances_from()
 
-    // Every particle in the cells within radius of the cell's box.
+    // Every particle within radius of the cell's box (minimum image), in cell order.
     void gather(const Particles& particles, const CellGrid& grid, std::size_t cell, double radius);
     // distance_squared[k] = |x_i - x_k|^2 (minimum image) for every candidate k.
     void distances_from(const Box& box, double xi, double yi, double zi);
@@ -99,6 +106,7 @@ struct NeighbourList {
     // Work space of the build, kept so that rebuilding allocates nothing once sized: each
     // thread's gather pairs, flagged when i lies outside 2 h_j, and where each particle's are.
     std::vector<ThreadBuffer<std::uint32_t>> thread_indices;
+    std::vector<ThreadBuffer<double>> thread_distances;
     std::vector<ThreadBuffer<char>> thread_scatter_only;
     std::vector<std::uint32_t> gather_thread;
     std::vector<std::uint64_t> gather_start;
@@ -113,9 +121,6 @@ struct NeighbourList {
 // built from the same particles.
 void build_neighbour_list(const Particles& particles, const Box& box, const CellGrid& grid,
                           NeighbourList& list, double reach = 1.0);
-
-// Fills list.distances from the current positions.
-void measure_distances(const Particles& particles, const Box& box, NeighbourList& list);
 
 // out[k] = |x_i - x_j| (minimum image) for j = neighbour[k], k < count: Box::separation's
 // arithmetic, bit for bit, without its branches.

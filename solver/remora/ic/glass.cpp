@@ -6,6 +6,7 @@
 #include "remora/io/snapshot.hpp"
 #include "remora/measure/diagnostics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -148,7 +149,11 @@ Glass cached_glass(long particles, const GlassConfig& config, double neighbours,
         for (std::size_t i = 0; i < stored.size(); ++i)
             glass.positions.push_back({stored[Field::position_x][i], stored[Field::position_y][i],
                                        stored[Field::position_z][i]});
-        // Measured again rather than trusted: one density evaluation.
+        // Measured again rather than trusted: one density evaluation, its h solved from the
+        // mean density's (the file's placeholder h = 1 is half the box: a search over every
+        // particle, which had been a sixth of a 13 000-particle drag run).
+        std::fill(stored[Field::smoothing_length].begin(), stored[Field::smoothing_length].end(),
+                  0.0);
         const Simulation check(glass_relaxation_scene(neighbours), std::move(stored));
         glass.quality = measure_quality(check.particles(), 0);
         glass.quality.from_cache = true;

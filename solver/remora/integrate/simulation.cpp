@@ -68,9 +68,9 @@ Simulation::Simulation(const Scene& scene, Particles particles)
     compute_forces();
 }
 
-bool Simulation::solve_in_list() {
+bool Simulation::solve_in_list(bool just_built) {
     return solve_smoothing_lengths_in_list(particles_, scene_.box, scene_.sph, verlet_, active_,
-                                           decoupling_) &&
+                                           decoupling_, just_built) &&
            verlet_.covers(particles_, scene_.box);
 }
 
@@ -78,10 +78,10 @@ void Simulation::find_neighbours() {
     // The list kept; else a new one at the present smoothing lengths, on which h is solved as
     // on the old (h moves little in a step); a cell search for h itself only when a root lies
     // beyond the new list's reach, and at the start.
-    bool solved = verlet_.built() && solve_in_list();
+    bool solved = verlet_.built() && solve_in_list(false);
     if (!solved && verlet_.built()) {
         rebuild_list();
-        solved = solve_in_list();
+        solved = solve_in_list(true);
     }
     if (!solved) {
         solve_smoothing_lengths(particles_, scene_.box, scene_.sph, grid_, steps_, active_,

@@ -64,7 +64,8 @@ private:
     // pair, else from a cell search that also rebuilds the list and reorders the particles.
     void find_neighbours();
     // h solved on the Verlet list's pairs, true when that list covers the pairs it gives.
-    bool solve_in_list();
+    // just_built: the list was built at the present positions, its distances are current.
+    bool solve_in_list(bool just_built);
     // Reorders the particles by cell and builds the Verlet list at the present h.
     void rebuild_list();
     double mean_smoothing_length() const;

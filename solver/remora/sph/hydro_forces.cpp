@@ -4,6 +4,9 @@
 #include "remora/sph/symmetrisation.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <span>
+#include <vector>
 
 namespace remora {
 
@@ -77,44 +80,152 @@ template <bool Switches> HydroSide side_of(const HydroArrays& a, std::size_t k) 
                 .energy_density = a.energy_density ? a.energy_density[k] : 0.0};
 }
 
-// Each particle gathers what its neighbours exert on it: no two threads write one particle.
-// The one-sided form gives the same bits as the symmetric one, so momentum balances exactly
-// when both particles of a pair are active.
-template <class Symmetrisation, bool Switches>
-std::uint64_t accumulate(const HydroArrays& a, const ActiveSet& active, const Box& box,
-                         const NeighbourList& neighbours, const PairParameters& parameters) {
-    std::uint64_t interactions = 0;
-    const std::size_t count = active.size();
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : interactions)
-    for (std::size_t n = 0; n < count; ++n) {
-        const std::size_t i = active[n];
-        const HydroSide self = side_of<Switches>(a, i);
-        double ax = 0.0, ay = 0.0, az = 0.0, du = 0.0, max_mu = 0.0;
-        for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k) {
-            const std::uint32_t j = neighbours.indices[k];
-            const PairGeometry pair{box.separation(a.x[i], a.x[j], 0),
-                                    box.separation(a.y[i], a.y[j], 1),
-                                    box.separation(a.z[i], a.z[j], 2),
-                                    a.vx[i] - a.vx[j],
-                                    a.vy[i] - a.vy[j],
-                                    a.vz[i] - a.vz[j],
-                                    neighbours.distances[k]};
-            const PairResult result = interact_one_sided<Symmetrisation, Switches>(
-                pair, self, side_of<Switches>(a, j), parameters);
-            ax += result.ax;
-            ay += result.ay;
-            az += result.az;
-            du += result.du;
-            max_mu = std::max(max_mu, result.abs_mu);
-        }
+// What i receives from each neighbour, summed in list order.
+struct Received {
+    double ax = 0.0, ay = 0.0, az = 0.0, du = 0.0, max_mu = 0.0;
+    void add(const PairResult& result) {
+        ax += result.ax;
+        ay += result.ay;
+        az += result.az;
+        du += result.du;
+        max_mu = std::max(max_mu, result.abs_mu);
+    }
+    void store(const HydroArrays& a, std::size_t i) const {
         a.ax[i] = ax;
         a.ay[i] = ay;
         a.az[i] = az;
         a.du[i] = du;
         a.max_mu[i] = max_mu;
-        interactions += neighbours.count(i);
     }
+};
+
+// The pair geometry of i and j: minimum-image separation (Box::separation's bits), relative
+// velocity and the listed distance.
+PairGeometry geometry_of(const HydroArrays& a, const Box& box, std::size_t i, std::uint32_t j,
+                         double distance) {
+    return {box.separation(a.x[i], a.x[j], 0),
+            box.separation(a.y[i], a.y[j], 1),
+            box.separation(a.z[i], a.z[j], 2),
+            a.vx[i] - a.vx[j],
+            a.vy[i] - a.vy[j],
+            a.vz[i] - a.vz[j],
+            distance};
+}
+
+// The thin driver: forces(i) sums what i's neighbours exert on it and returns how many they
+// are. Each particle gathers its own: no two threads write one particle.
+template <class Forces>
+std::uint64_t for_each_active(const ActiveSet& active, const Forces& forces) {
+    std::uint64_t interactions = 0;
+    const std::size_t count = active.size();
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : interactions)
+    for (std::size_t n = 0; n < count; ++n)
+        interactions += forces(active[n]);
     return interactions;
+}
+
+// One loop over i's neighbours, for the scheme switches. The one-sided form gives the same
+// bits as the symmetric one, so momentum balances exactly when both particles of a pair are
+// active.
+template <class Symmetrisation>
+std::size_t accumulate(const HydroArrays& a, const Box& box, const NeighbourList& neighbours,
+                       const PairParameters& parameters, std::size_t i) {
+    const HydroSide self = side_of<true>(a, i);
+    Received received;
+    for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k) {
+        const std::uint32_t j = neighbours.indices[k];
+        received.add(interact_one_sided<Symmetrisation, true>(
+            geometry_of(a, box, i, j, neighbours.distances[k]), self, side_of<true>(a, j),
+            parameters));
+    }
+    received.store(a, i);
+    return neighbours.count(i);
+}
+
+// One particle's neighbours, packed into contiguous columns, and what each exerts on it.
+struct PackedNeighbours {
+    std::vector<double> dx, dy, dz, dvx, dvy, dvz, r;
+    std::vector<double> mass, h, density, pressure, sound_speed, viscosity_factor;
+    std::vector<double> ax, ay, az, du, abs_mu;
+    void reserve(std::size_t size) {
+        if (dx.size() >= size) return;
+        for (std::vector<double>* column :
+             {&dx, &dy, &dz, &dvx, &dvy, &dvz, &r, &mass, &h, &density, &pressure, &sound_speed,
+              &viscosity_factor, &ax, &ay, &az, &du, &abs_mu})
+            column->resize(size + size / 2);
+    }
+};
+
+// Copies i's neighbours' data into the columns: their separations (Box::separation's bits,
+// without its branches) and relative velocities, and what the pair function reads of them.
+void pack_neighbours(const HydroArrays& a, const Box& box, std::size_t i,
+                     std::span<const std::uint32_t> neighbours, PackedNeighbours& p) {
+    const double none = std::numeric_limits<double>::infinity(); // no image in open space
+    const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
+    const double hx = box.periodic ? 0.5 * lx : none, hy = box.periodic ? 0.5 * ly : none,
+                 hz = box.periodic ? 0.5 * lz : none;
+    for (std::size_t k = 0; k < neighbours.size(); ++k) {
+        const std::uint32_t j = neighbours[k];
+        p.dx[k] = minimum_image(a.x[i] - a.x[j], lx, hx);
+        p.dy[k] = minimum_image(a.y[i] - a.y[j], ly, hy);
+        p.dz[k] = minimum_image(a.z[i] - a.z[j], lz, hz);
+        p.dvx[k] = a.vx[i] - a.vx[j];
+        p.dvy[k] = a.vy[i] - a.vy[j];
+        p.dvz[k] = a.vz[i] - a.vz[j];
+        p.mass[k] = a.mass[j];
+        p.h[k] = a.h[j];
+        p.density[k] = a.density[j];
+        p.pressure[k] = a.pressure[j];
+        p.sound_speed[k] = a.sound_speed[j];
+        p.viscosity_factor[k] = a.balsara ? a.balsara[j] : 1.0;
+    }
+}
+
+// The pair function over the columns, each pair independent of the others: GCC runs it in
+// SIMD lanes.
+template <class Symmetrisation>
+void interact_packed(const HydroSide& self, std::span<const double> distances,
+                     const PairParameters& parameters, PackedNeighbours& p) {
+    const std::size_t pairs = distances.size();
+#pragma GCC ivdep
+    for (std::size_t k = 0; k < pairs; ++k) {
+        const HydroSide other{.mass = p.mass[k],
+                              .smoothing_length = p.h[k],
+                              .density = p.density[k],
+                              .pressure = p.pressure[k],
+                              .sound_speed = p.sound_speed[k],
+                              .viscosity_factor = p.viscosity_factor[k]};
+        const PairResult result = interact_one_sided<Symmetrisation, false>(
+            {p.dx[k], p.dy[k], p.dz[k], p.dvx[k], p.dvy[k], p.dvz[k], distances[k]}, self, other,
+            parameters);
+        p.ax[k] = result.ax;
+        p.ay[k] = result.ay;
+        p.az[k] = result.az;
+        p.du[k] = result.du;
+        p.abs_mu[k] = result.abs_mu;
+    }
+}
+
+// The study's scheme (no switches) in three passes over i's neighbours: a gather copies their
+// data into columns, the pair function runs over the columns in SIMD lanes (GCC gathers
+// nothing itself under this machine's tuning, so a loop over scattered neighbours stays
+// scalar), and the results are summed in list order. The sums, and so the bits, are those of
+// the one loop above.
+template <class Symmetrisation>
+std::size_t accumulate_packed(const HydroArrays& a, const Box& box, const NeighbourList& neighbours,
+                              const PairParameters& parameters, std::size_t i) {
+    thread_local PackedNeighbours packed; // reused, never shrunk
+    const std::uint64_t first = neighbours.offsets[i];
+    const std::size_t pairs = neighbours.count(i);
+    packed.reserve(pairs);
+    pack_neighbours(a, box, i, {neighbours.indices.data() + first, pairs}, packed);
+    interact_packed<Symmetrisation>(
+        side_of<false>(a, i), {neighbours.distances.data() + first, pairs}, parameters, packed);
+    Received received;
+    for (std::size_t k = 0; k < pairs; ++k)
+        received.add({packed.ax[k], packed.ay[k], packed.az[k], packed.du[k], packed.abs_mu[k]});
+    received.store(a, i);
+    return pairs;
 }
 
 } // namespace
@@ -137,8 +248,13 @@ std::uint64_t compute_hydro_forces(Particles& particles, const Box& box,
                           parameters.conduction_alpha > 0.0 || parameters.viscosity.signal_velocity;
     return with_force_kernel(scene.sph, [&](auto policy) {
         using Policy = decltype(policy);
-        return switches ? accumulate<Policy, true>(arrays, active, box, neighbours, parameters)
-                        : accumulate<Policy, false>(arrays, active, box, neighbours, parameters);
+        if (switches)
+            return for_each_active(active, [&](std::size_t i) {
+                return accumulate<Policy>(arrays, box, neighbours, parameters, i);
+            });
+        return for_each_active(active, [&](std::size_t i) {
+            return accumulate_packed<Policy>(arrays, box, neighbours, parameters, i);
+        });
     });
 }
 

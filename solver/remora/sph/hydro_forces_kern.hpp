@@ -105,13 +105,20 @@ inline PairTerms pair_terms(const PairGeometry& pair, const HydroSide& i, const 
         r > 0.0 ? Symmetrisation::kernel_derivative(r, i.smoothing_length, j.smoothing_length) / r
                 : 0.0;
     if constexpr (splits_pressure<Symmetrisation>) {
-        terms.own_gradient_over_r = r > 0.0 ? kernel::derivative(r, i.smoothing_length) / r : 0.0;
-        terms.other_gradient_over_r = r > 0.0 ? kernel::derivative(r, j.smoothing_length) / r : 0.0;
+        terms.own_gradient_over_r =
+            r > 0.0 ? kernel::derivative_blended(r, i.smoothing_length) / r : 0.0;
+        terms.other_gradient_over_r =
+            r > 0.0 ? kernel::derivative_blended(r, j.smoothing_length) / r : 0.0;
     }
     terms.v_dot_r = pair.dvx * pair.dx + pair.dvy * pair.dy + pair.dvz * pair.dz;
-    if (terms.v_dot_r < 0.0)
-        terms.viscosity =
-            viscous_pressure<Symmetrisation, Switches>(pair, i, j, parameters.viscosity, terms);
+    // Computed for every pair and kept for approaching ones, a select rather than a branch, so
+    // that the force loop vectorises (-fno-trapping-math: a receding pair's unused value may be
+    // anything).
+    PairTerms approaching = terms;
+    const double viscosity =
+        viscous_pressure<Symmetrisation, Switches>(pair, i, j, parameters.viscosity, approaching);
+    terms.viscosity = terms.v_dot_r < 0.0 ? viscosity : 0.0;
+    terms.mu = terms.v_dot_r < 0.0 ? approaching.mu : 0.0;
     if (Switches && parameters.conduction_alpha > 0.0) {
         // Price (2008): |P_i - P_j| and u_i - u_j change sign exactly with the pair's order.
         const double mean_density = 0.5 * (i.density + j.density);

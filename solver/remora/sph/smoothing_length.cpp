@@ -273,7 +273,8 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
 
 bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const SphConfig& config,
                                      VerletList& list, const ActiveSet& active,
-                                     const std::optional<PhaseDecoupling>& decoupling) {
+                                     const std::optional<PhaseDecoupling>& decoupling,
+                                     bool distances_current) {
     const double* __restrict x = particles.data(Field::position_x);
     const double* __restrict y = particles.data(Field::position_y);
     const double* __restrict z = particles.data(Field::position_z);
@@ -287,8 +288,9 @@ bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const
     for (std::size_t n = 0; n < count; ++n) {
         const std::size_t i = active[n];
         const std::uint64_t begin = pairs.offsets[i], end = pairs.offsets[i + 1];
-        distances_from_particle(x, y, z, i, pairs.indices.data() + begin, end - begin, box,
-                                distance + begin);
+        if (!distances_current)
+            distances_from_particle(x, y, z, i, pairs.indices.data() + begin, end - begin, box,
+                                    distance + begin);
         thread_local std::vector<double> weights;
         weighting.collect<std::uint32_t>(i, {pairs.indices.data() + begin, end - begin}, weights);
         int iterations = 0;

@@ -38,12 +38,14 @@ solve_smoothing_lengths(Particles& particles, const Box& box, const SphConfig& c
 
 // The same solve over the pairs of a Verlet list, with no cell search: each root is sought
 // within the reach the list was built with. Records the distance of each active particle's
-// pairs in the list. Returns
+// pairs in the list, unless distances_current says the list's are those of the present
+// positions (a list built since the particles last moved). Returns
 // false, with h left at usable starting values, when a root lies beyond that reach or an iteration
 // does not converge; the caller then rebuilds with solve_smoothing_lengths, which reports a real
 // failure.
 bool solve_smoothing_lengths_in_list(
     Particles& particles, const Box& box, const SphConfig& config, VerletList& list,
-    const ActiveSet& active, const std::optional<PhaseDecoupling>& decoupling = std::nullopt);
+    const ActiveSet& active, const std::optional<PhaseDecoupling>& decoupling = std::nullopt,
+    bool distances_current = false);
 
 } // namespace remora

@@ -18,7 +18,7 @@ template <class Mean> struct MeanSmoothingLength {
         return kernel::value(r, Mean::of(h_i, h_j));
     }
     static double kernel_derivative(double r, double h_i, double h_j) {
-        return kernel::derivative(r, Mean::of(h_i, h_j));
+        return kernel::derivative_blended(r, Mean::of(h_i, h_j));
     }
 };
 
@@ -46,7 +46,7 @@ struct KernelAverage {
         return 0.5 * (kernel::value(r, h_i) + kernel::value(r, h_j));
     }
     static double kernel_derivative(double r, double h_i, double h_j) {
-        return 0.5 * (kernel::derivative(r, h_i) + kernel::derivative(r, h_j));
+        return 0.5 * (kernel::derivative_blended(r, h_i) + kernel::derivative_blended(r, h_j));
     }
 };
 
