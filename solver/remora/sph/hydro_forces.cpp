@@ -124,9 +124,9 @@ std::uint64_t for_each_active(const ActiveSet& active, const Forces& forces) {
     return interactions;
 }
 
-// One loop over i's neighbours, for the scheme switches. The one-sided form gives the same
-// bits as the symmetric one, so momentum balances exactly when both particles of a pair are
-// active.
+// One loop over i's neighbours, for the scheme switches and for steps of few active particles.
+// The one-sided form gives the same bits as the symmetric one, so momentum balances exactly
+// when both particles of a pair are active.
 template <class Symmetrisation>
 std::size_t accumulate(const HydroArrays& a, const Box& box, const NeighbourList& neighbours,
                        const PairParameters& parameters, std::size_t i) {
@@ -156,28 +156,45 @@ struct PackedNeighbours {
     }
 };
 
+// One particle as the packed loop reads it, in one record: a neighbour's data then sit on one
+// or two cache lines rather than on one line in each of twelve arrays.
+struct ParticleRecord {
+    double x, y, z, vx, vy, vz, mass, h, density, pressure, sound_speed, viscosity_factor;
+};
+
+void fill_records(const HydroArrays& a, std::size_t count, std::vector<ParticleRecord>& records) {
+    records.resize(count);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < count; ++i)
+        records[i] = {a.x[i],        a.y[i],           a.z[i],
+                      a.vx[i],       a.vy[i],          a.vz[i],
+                      a.mass[i],     a.h[i],           a.density[i],
+                      a.pressure[i], a.sound_speed[i], a.balsara ? a.balsara[i] : 1.0};
+}
+
 // Copies i's neighbours' data into the columns: their separations (Box::separation's bits,
 // without its branches) and relative velocities, and what the pair function reads of them.
-void pack_neighbours(const HydroArrays& a, const Box& box, std::size_t i,
+void pack_neighbours(std::span<const ParticleRecord> records, const Box& box, std::size_t i,
                      std::span<const std::uint32_t> neighbours, PackedNeighbours& p) {
     const double none = std::numeric_limits<double>::infinity(); // no image in open space
     const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
     const double hx = box.periodic ? 0.5 * lx : none, hy = box.periodic ? 0.5 * ly : none,
                  hz = box.periodic ? 0.5 * lz : none;
+    const ParticleRecord& self = records[i];
     for (std::size_t k = 0; k < neighbours.size(); ++k) {
-        const std::uint32_t j = neighbours[k];
-        p.dx[k] = minimum_image(a.x[i] - a.x[j], lx, hx);
-        p.dy[k] = minimum_image(a.y[i] - a.y[j], ly, hy);
-        p.dz[k] = minimum_image(a.z[i] - a.z[j], lz, hz);
-        p.dvx[k] = a.vx[i] - a.vx[j];
-        p.dvy[k] = a.vy[i] - a.vy[j];
-        p.dvz[k] = a.vz[i] - a.vz[j];
-        p.mass[k] = a.mass[j];
-        p.h[k] = a.h[j];
-        p.density[k] = a.density[j];
-        p.pressure[k] = a.pressure[j];
-        p.sound_speed[k] = a.sound_speed[j];
-        p.viscosity_factor[k] = a.balsara ? a.balsara[j] : 1.0;
+        const ParticleRecord& other = records[neighbours[k]];
+        p.dx[k] = minimum_image(self.x - other.x, lx, hx);
+        p.dy[k] = minimum_image(self.y - other.y, ly, hy);
+        p.dz[k] = minimum_image(self.z - other.z, lz, hz);
+        p.dvx[k] = self.vx - other.vx;
+        p.dvy[k] = self.vy - other.vy;
+        p.dvz[k] = self.vz - other.vz;
+        p.mass[k] = other.mass;
+        p.h[k] = other.h;
+        p.density[k] = other.density;
+        p.pressure[k] = other.pressure;
+        p.sound_speed[k] = other.sound_speed;
+        p.viscosity_factor[k] = other.viscosity_factor;
     }
 }
 
@@ -212,13 +229,14 @@ void interact_packed(const HydroSide& self, std::span<const double> distances,
 // scalar), and the results are summed in list order. The sums, and so the bits, are those of
 // the one loop above.
 template <class Symmetrisation>
-std::size_t accumulate_packed(const HydroArrays& a, const Box& box, const NeighbourList& neighbours,
+std::size_t accumulate_packed(const HydroArrays& a, std::span<const ParticleRecord> records,
+                              const Box& box, const NeighbourList& neighbours,
                               const PairParameters& parameters, std::size_t i) {
     thread_local PackedNeighbours packed; // reused, never shrunk
     const std::uint64_t first = neighbours.offsets[i];
     const std::size_t pairs = neighbours.count(i);
     packed.reserve(pairs);
-    pack_neighbours(a, box, i, {neighbours.indices.data() + first, pairs}, packed);
+    pack_neighbours(records, box, i, {neighbours.indices.data() + first, pairs}, packed);
     interact_packed<Symmetrisation>(
         side_of<false>(a, i), {neighbours.distances.data() + first, pairs}, parameters, packed);
     Received received;
@@ -248,12 +266,18 @@ std::uint64_t compute_hydro_forces(Particles& particles, const Box& box,
                           parameters.conduction_alpha > 0.0 || parameters.viscosity.signal_velocity;
     return with_force_kernel(scene.sph, [&](auto policy) {
         using Policy = decltype(policy);
-        if (switches)
+        // The records cost a pass over every particle: not worth it for a step of few.
+        if (switches || 4 * active.size() < particles.size())
             return for_each_active(active, [&](std::size_t i) {
                 return accumulate<Policy>(arrays, box, neighbours, parameters, i);
             });
+        // This thread's, reused and never shrunk; the OpenMP threads see it through the span
+        // (a thread_local named inside the loop would be each thread's own).
+        thread_local std::vector<ParticleRecord> storage;
+        fill_records(arrays, particles.size(), storage);
+        const std::span<const ParticleRecord> records = storage;
         return for_each_active(active, [&](std::size_t i) {
-            return accumulate_packed<Policy>(arrays, box, neighbours, parameters, i);
+            return accumulate_packed<Policy>(arrays, records, box, neighbours, parameters, i);
         });
     });
 }
