@@ -85,10 +85,11 @@ void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, st
     grid.for_each_cell_near_cell(cell, radius, [&](std::size_t other) {
         total += grid.cell_end(other) - grid.cell_begin(other);
     });
-    index.resize(total);
-    x.resize(total);
-    y.resize(total);
-    z.resize(total);
+    if (index.size() < total) {
+        for (std::vector<double>* column : {&x, &y, &z, &distance_squared})
+            column->resize(total);
+        index.resize(total);
+    }
     // Raw pointers, so that the stores cannot be taken to alias the vectors' own fields.
     std::uint32_t* __restrict out_index = index.data();
     double* __restrict out_x = x.data();
@@ -127,15 +128,10 @@ void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, st
             slot += gx * gx + gy * gy + gz * gz < kept_radius_squared ? 1 : 0;
         }
     });
-    index.resize(slot);
-    x.resize(slot);
-    y.resize(slot);
-    z.resize(slot);
-    distance_squared.resize(slot);
+    count = slot;
 }
 
 void CandidateBlock::distances_from(const Box& box, double xi, double yi, double zi) {
-    const std::size_t count = index.size();
     const double* __restrict cx = x.data();
     const double* __restrict cy = y.data();
     const double* __restrict cz = z.data();
@@ -172,17 +168,15 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     // Room in every thread's buffer for all of the last build's pairs: cells go to threads
     // dynamically, so any thread may take any share, and a share that outgrew its buffer
     // would allocate inside the step loop. Grown by half as much again, so that it is rare.
+    // Reserved, not resized, so that the pages a thread never fills are never touched. The
+    // buffers keep their size from build to build (list.thread_used counts what this build has
+    // written), so that each entry is zero-filled once, not once per particle.
     const std::size_t room = list.indices.size();
+    list.thread_used.assign(threads, {});
     for (std::size_t t = 0; t < threads; ++t) {
-        list.thread_indices[t].items.clear();
-        list.thread_distances[t].items.clear();
-        list.thread_scatter_only[t].items.clear();
-        if (list.thread_indices[t].items.capacity() < room)
-            list.thread_indices[t].items.reserve(room + room / 2);
-        if (list.thread_distances[t].items.capacity() < room)
-            list.thread_distances[t].items.reserve(room + room / 2);
-        if (list.thread_scatter_only[t].items.capacity() < room)
-            list.thread_scatter_only[t].items.reserve(room + room / 2);
+        list.thread_indices[t].items.reserve(room + room / 2);
+        list.thread_distances[t].items.reserve(room + room / 2);
+        list.thread_scatter_only[t].items.reserve(room + room / 2);
     }
     list.gather_thread.resize(count);
     list.gather_start.resize(count);
@@ -202,15 +196,18 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
             auto& indices = list.thread_indices[thread].items;
             auto& distances = list.thread_distances[thread].items;
             auto& scatter_only = list.thread_scatter_only[thread].items;
+            std::size_t& used = list.thread_used[thread].value;
             list.gather_thread[i] = static_cast<std::uint32_t>(thread);
-            list.gather_start[i] = indices.size();
+            list.gather_start[i] = used;
             const double support_squared = 4.0 * reach * reach * h[i] * h[i];
             // Every candidate is written and only the pairs within reach are kept, so that no
-            // branch depends on the distances (a fifth of the candidates are kept).
-            const std::size_t start = indices.size(), candidates = block.index.size();
-            indices.resize(start + candidates);
-            distances.resize(start + candidates);
-            scatter_only.resize(start + candidates);
+            // branch depends on the distances (a third of the candidates are kept).
+            const std::size_t start = used, candidates = block.size();
+            if (indices.size() < start + candidates) {
+                indices.resize(start + candidates);
+                distances.resize(start + candidates);
+                scatter_only.resize(start + candidates);
+            }
             std::uint32_t* __restrict out_index = indices.data() + start;
             double* __restrict out_distance = distances.data() + start;
             char* __restrict out_scatter_only = scatter_only.data() + start;
@@ -229,9 +226,7 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
             // distances_from_particle gives: the candidates' squares are Box::separation's.
             for (std::size_t k = 0; k < kept; ++k)
                 out_distance[k] = std::sqrt(out_distance[k]);
-            indices.resize(start + kept);
-            distances.resize(start + kept);
-            scatter_only.resize(start + kept);
+            used = start + kept;
             list.gather_offsets[i + 1] = kept;
         });
     for (std::size_t i = 0; i < count; ++i)

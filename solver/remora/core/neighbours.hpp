@@ -72,10 +72,15 @@ private:
 
 // The candidates of one cell, copied into contiguous arrays so that the distance loop over
 // them vectorises.
+// The arrays are kept at the largest size seen and only their first size() entries are the
+// cell's: shrinking and regrowing them cell after cell zero-filled a few percent of a run.
 struct CandidateBlock {
     std::vector<std::uint32_t> index;
     std::vector<double> x, y, z;
     std::vector<double> distance_squared; // filled by distances_from()
+    std::size_t count = 0;
+
+    std::size_t size() const { return count; }
 
     // Every particle within radius of the cell's box (minimum image), in cell order.
     void gather(const Particles& particles, const CellGrid& grid, std::size_t cell, double radius);
@@ -93,6 +98,10 @@ void for_each_particle_with_candidates(const Particles& particles, const Box& bo
 // One thread's growing buffer, on a cache line of its own: neighbouring threads appending to
 // adjacent vectors would otherwise write the same line at every push_back.
 template <class T> struct alignas(64) ThreadBuffer { std::vector<T> items; };
+// One thread's counter, likewise.
+struct alignas(64) ThreadCount {
+    std::size_t value = 0;
+};
 
 // Pairs within 2 reach max(h_i, h_j) (reach = 1: the interacting pairs): the union of gather and
 // scatter neighbourhoods, which contains the support of every symmetrisation. Self-pairs are
@@ -108,6 +117,7 @@ struct NeighbourList {
     std::vector<ThreadBuffer<std::uint32_t>> thread_indices;
     std::vector<ThreadBuffer<double>> thread_distances;
     std::vector<ThreadBuffer<char>> thread_scatter_only;
+    std::vector<ThreadCount> thread_used; // entries of the above written by this build
     std::vector<std::uint32_t> gather_thread;
     std::vector<std::uint64_t> gather_start;
     std::vector<std::uint64_t> gather_offsets;

@@ -239,7 +239,7 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
             const double radius_squared = radius * radius;
             distances.clear();
             indices.clear();
-            for (std::size_t k = 0; k < block.index.size(); ++k)
+            for (std::size_t k = 0; k < block.size(); ++k)
                 if (block.distance_squared[k] < radius_squared && block.index[k] != i) {
                     distances.push_back(std::sqrt(block.distance_squared[k]));
                     indices.push_back(block.index[k]);
