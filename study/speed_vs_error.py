@@ -22,6 +22,8 @@ from remora_study import loading, markdown, measurements  # noqa: E402
 from remora_study.markdown import g, table  # noqa: E402
 
 SOD_CELLS = {9.04224537037037e-06: 12, 2.6791838134430727e-06: 18, 1.1302806712962963e-06: 24}
+# Issue 20's target for Tables 2 and 3 at one seed on 2 cores, in seconds.
+THROUGHPUT_TARGET_S = 180
 
 
 def settings_label(value):
@@ -64,10 +66,12 @@ def table_runs(database):
 
 def cost_section(database):
     span, jobs, job_time = job_span_s(database, ["table2", "table3"])
+    verdict = "met" if span <= THROUGHPUT_TARGET_S else "missed"
     lines = ["## Campaign throughput: Tables 2 and 3, one seed\n",
              f"{jobs} distinct jobs (the ×1 row is shared by both tables), two at a time: "
              f"**{span:.0f} s** from the first job's start to the last one's end "
-             f"({span / 60:.1f} min); {job_time:.0f} s of job time. Target: ≤ 600 s.\n"]
+             f"({span / 60:.1f} min); {job_time:.0f} s of job time. Target (issue 20): "
+             f"≤ {THROUGHPUT_TARGET_S} s, {verdict}.\n"]
     rows, groups = [], {}
     for kind, run, axis in sorted(table_runs(database),
                                   key=lambda item: (item[1].result["particles"],
