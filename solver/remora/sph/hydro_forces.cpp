@@ -204,7 +204,9 @@ template <class Symmetrisation>
 void interact_packed(const HydroSide& self, std::span<const double> distances,
                      const PairParameters& parameters, PackedNeighbours& p) {
     const std::size_t pairs = distances.size();
+#if !defined(__clang__) // GCC's pragma; Clang would warn that it does not know it
 #pragma GCC ivdep
+#endif
     for (std::size_t k = 0; k < pairs; ++k) {
         const HydroSide other{.mass = p.mass[k],
                               .smoothing_length = p.h[k],
