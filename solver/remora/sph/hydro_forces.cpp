@@ -144,13 +144,13 @@ std::size_t accumulate(const HydroArrays& a, const Box& box, const NeighbourList
 
 // One particle's neighbours, packed into contiguous columns, and what each exerts on it.
 struct PackedNeighbours {
-    std::vector<double> dx, dy, dz, dvx, dvy, dvz, r;
+    std::vector<double> dx, dy, dz, dvx, dvy, dvz;
     std::vector<double> mass, h, density, pressure, sound_speed, viscosity_factor;
     std::vector<double> ax, ay, az, du, abs_mu;
     void reserve(std::size_t size) {
         if (dx.size() >= size) return;
         for (std::vector<double>* column :
-             {&dx, &dy, &dz, &dvx, &dvy, &dvz, &r, &mass, &h, &density, &pressure, &sound_speed,
+             {&dx, &dy, &dz, &dvx, &dvy, &dvz, &mass, &h, &density, &pressure, &sound_speed,
               &viscosity_factor, &ax, &ay, &az, &du, &abs_mu})
             column->resize(size + size / 2);
     }
