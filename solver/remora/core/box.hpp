@@ -2,6 +2,7 @@
 // The simulation volume: a periodic box [0, L) in each dimension, or open space.
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace remora {
 
@@ -28,6 +29,14 @@ struct Box {
         if (d > half) return d - size[axis];
         if (d < -half) return d + size[axis];
         return d;
+    }
+
+    // minimum_image's thresholds: half of each side, and infinity in open space, where no
+    // image shifts a difference.
+    std::array<double, 3> image_thresholds() const {
+        constexpr double none = std::numeric_limits<double>::infinity();
+        return periodic ? std::array<double, 3>{0.5 * size[0], 0.5 * size[1], 0.5 * size[2]}
+                        : std::array<double, 3>{none, none, none};
     }
 
     // Maps a coordinate back into [0, L).

@@ -103,16 +103,11 @@ void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, st
     const Box& box = grid.box();
     const std::array<double, 3> centre = grid.cell_centre(cell);
     const std::array<double, 3> half_size = grid.cell_half_size();
-    const double none = std::numeric_limits<double>::infinity();
-    std::array<double, 3> length{}, half_length{};
-    for (int axis = 0; axis < 3; ++axis) {
-        length[axis] = box.size[axis];
-        half_length[axis] = box.periodic ? 0.5 * box.size[axis] : none;
-    }
+    const std::array<double, 3> thresholds = box.image_thresholds();
     const double kept_radius_squared = radius * radius * (1.0 + 1e-12);
     auto gap = [&](double coordinate, int axis) {
         const double offset =
-            minimum_image(coordinate - centre[axis], length[axis], half_length[axis]);
+            minimum_image(coordinate - centre[axis], box.size[axis], thresholds[axis]);
         return std::max(std::abs(offset) - half_size[axis], 0.0);
     };
     std::size_t slot = 0;
@@ -136,17 +131,9 @@ void CandidateBlock::distances_from(const Box& box, double xi, double yi, double
     const double* __restrict cy = y.data();
     const double* __restrict cz = z.data();
     double* __restrict out = distance_squared.data();
-    if (!box.periodic) {
-#pragma omp simd
-        for (std::size_t k = 0; k < count; ++k) {
-            const double dx = xi - cx[k], dy = yi - cy[k], dz = zi - cz[k];
-            out[k] = dx * dx + dy * dy + dz * dz;
-        }
-        return;
-    }
     // Branch-free minimum image, so that the loop vectorises.
     const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
-    const double hx = 0.5 * lx, hy = 0.5 * ly, hz = 0.5 * lz;
+    const auto [hx, hy, hz] = box.image_thresholds();
 #pragma omp simd
     for (std::size_t k = 0; k < count; ++k) {
         const double dx = minimum_image(xi - cx[k], lx, hx);

@@ -8,7 +8,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <vector>
 
 namespace remora {
@@ -140,10 +139,7 @@ inline void distances_from_particle(const double* __restrict x, const double* __
                                     const Box& box, double* __restrict out) {
     const double xi = x[i], yi = y[i], zi = z[i];
     const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
-    // A shift of L only beyond L/2, and none in an open box.
-    const double none = std::numeric_limits<double>::infinity();
-    const double hx = box.periodic ? 0.5 * lx : none, hy = box.periodic ? 0.5 * ly : none,
-                 hz = box.periodic ? 0.5 * lz : none;
+    const auto [hx, hy, hz] = box.image_thresholds();
     for (std::size_t k = 0; k < count; ++k) {
         const std::uint32_t j = neighbour[k];
         const double dx = minimum_image(xi - x[j], lx, hx);

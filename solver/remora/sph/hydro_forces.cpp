@@ -4,7 +4,6 @@
 #include "remora/sph/symmetrisation.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <span>
 #include <vector>
 
@@ -176,10 +175,8 @@ void fill_records(const HydroArrays& a, std::size_t count, std::vector<ParticleR
 // without its branches) and relative velocities, and what the pair function reads of them.
 void pack_neighbours(std::span<const ParticleRecord> records, const Box& box, std::size_t i,
                      std::span<const std::uint32_t> neighbours, PackedNeighbours& p) {
-    const double none = std::numeric_limits<double>::infinity(); // no image in open space
     const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
-    const double hx = box.periodic ? 0.5 * lx : none, hy = box.periodic ? 0.5 * ly : none,
-                 hz = box.periodic ? 0.5 * lz : none;
+    const auto [hx, hy, hz] = box.image_thresholds();
     const ParticleRecord& self = records[i];
     for (std::size_t k = 0; k < neighbours.size(); ++k) {
         const ParticleRecord& other = records[neighbours[k]];
