@@ -133,7 +133,10 @@ void CandidateBlock::distances_from(const Box& box, double xi, double yi, double
     double* __restrict out = distance_squared.data();
     // Branch-free minimum image, so that the loop vectorises.
     const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
-    const auto [hx, hy, hz] = box.image_thresholds();
+    // Plain variables, not a structured binding: Clang cannot capture those in an OpenMP
+    // region.
+    const std::array<double, 3> half = box.image_thresholds();
+    const double hx = half[0], hy = half[1], hz = half[2];
 #pragma omp simd
     for (std::size_t k = 0; k < count; ++k) {
         const double dx = minimum_image(xi - cx[k], lx, hx);

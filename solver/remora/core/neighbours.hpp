@@ -139,7 +139,8 @@ inline void distances_from_particle(const double* __restrict x, const double* __
                                     const Box& box, double* __restrict out) {
     const double xi = x[i], yi = y[i], zi = z[i];
     const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
-    const auto [hx, hy, hz] = box.image_thresholds();
+    const std::array<double, 3> half = box.image_thresholds();
+    const double hx = half[0], hy = half[1], hz = half[2];
     for (std::size_t k = 0; k < count; ++k) {
         const std::uint32_t j = neighbour[k];
         const double dx = minimum_image(xi - x[j], lx, hx);

@@ -176,7 +176,8 @@ void fill_records(const HydroArrays& a, std::size_t count, std::vector<ParticleR
 void pack_neighbours(std::span<const ParticleRecord> records, const Box& box, std::size_t i,
                      std::span<const std::uint32_t> neighbours, PackedNeighbours& p) {
     const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
-    const auto [hx, hy, hz] = box.image_thresholds();
+    const std::array<double, 3> half = box.image_thresholds();
+    const double hx = half[0], hy = half[1], hz = half[2];
     const ParticleRecord& self = records[i];
     for (std::size_t k = 0; k < neighbours.size(); ++k) {
         const ParticleRecord& other = records[neighbours[k]];
