@@ -4,6 +4,7 @@
 #include "remora/spec/schema.hpp"
 #include "remora_campaign/canonical.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -96,7 +97,33 @@ nlohmann::json extended_document(const fs::path& file, nlohmann::json document, 
     return base;
 }
 
+// slurm_only's axes and values, each of which must be the grid's: a misspelt one would quietly
+// run a costly cell on the workstation.
+std::map<std::string, std::vector<nlohmann::json>> slurm_only_points(const CampaignSpec& spec,
+                                                                     const nlohmann::json& field) {
+    std::map<std::string, std::vector<nlohmann::json>> points;
+    for (const auto& [name, values] : field.items()) {
+        const auto axis = std::find_if(spec.axes.begin(), spec.axes.end(),
+                                       [&](const Axis& a) { return a.name == name; });
+        const std::string where = spec.file.string() + ": at /slurm_only/" + name + ": ";
+        if (axis == spec.axes.end()) throw SpecError(where + "the grid has no such axis");
+        for (const auto& value : values)
+            if (std::find(axis->values.begin(), axis->values.end(), value) == axis->values.end())
+                throw SpecError(where + "the axis has no value " + value.dump());
+        points[name] = values.get<std::vector<nlohmann::json>>();
+    }
+    return points;
+}
+
 } // namespace
+
+bool is_slurm_only(const CampaignSpec& spec, const Job& job) {
+    if (spec.slurm_only.empty()) return false;
+    for (const auto& [name, values] : spec.slurm_only)
+        if (std::find(values.begin(), values.end(), job.coordinates.at(name)) == values.end())
+            return false;
+    return true;
+}
 
 fs::path find_campaign_file(const std::string& name) {
     const fs::path given(name);
@@ -143,6 +170,8 @@ CampaignSpec load_campaign(const fs::path& file) {
     for (const auto& axis : document.at("axes"))
         spec.axes.push_back({axis.at("name"), axis.at("path"),
                              axis.at("values").get<std::vector<nlohmann::json>>()});
+    if (document.contains("slurm_only"))
+        spec.slurm_only = slurm_only_points(spec, document.at("slurm_only"));
     if (document.contains("table")) {
         TableSpec table;
         table.paper = directory / document.at("table").at("paper").get<std::string>();

@@ -37,6 +37,9 @@ struct CampaignSpec {
     double timeout_s = 7200.0;
     std::optional<long long> memory_limit_mb; // local backend: each solver's address space
     SlurmResources slurm; // its time filled in from timeout_s when the spec gives none
+    // Axis name -> values: the points taking one of them on every named axis are too costly
+    // for a workstation, and run only with the Slurm backend. Empty: none.
+    std::map<std::string, std::vector<nlohmann::json>> slurm_only;
     std::optional<TableSpec> table;
 };
 
@@ -45,6 +48,9 @@ struct Job {
     nlohmann::json coordinates;
     nlohmann::json scene; // resolved and canonical
 };
+
+// Whether job is one of the spec's slurm_only points.
+bool is_slurm_only(const CampaignSpec& spec, const Job& job);
 
 // A bare name that is not a file here is looked up in study/campaigns/.
 std::filesystem::path find_campaign_file(const std::string& name);

@@ -134,6 +134,27 @@ void apply_rho_hot_factor(const Presets&, json& scene, const Axis& axis, const j
     overdensity = overdensity.get<double>() * factor;
 }
 
+// The convergence study's clump resolution (issue 21): the same clump (its mass and the sphere
+// it starts in) in N particles. The particle mass goes as 1/N; h_min and the softening go as
+// N^(-1/3), the mean spacing of N particles in that sphere, so that each clump particle has as
+// many others within its floor and within its softening as at the base count. The clump is the
+// same object, sampled more finely: its initial mass distribution is unchanged, and what the
+// finer sampling does to the relaxed clump's size is measured by the run.
+void apply_clump_particles(const Presets&, json& scene, const Axis& axis, const json& value) {
+    if (!value.is_number_integer() || value.get<long>() < 1)
+        fail(axis, "the clump particle count " + value.dump() + " is not a positive integer");
+    json& particles = existing_field(scene, axis, "/initial_conditions/clump/particles");
+    json& particle_mass = existing_field(scene, axis, "/initial_conditions/clump/particle_mass");
+    const double ratio = value.get<double>() / particles.get<double>();
+    const double spacing_factor = std::cbrt(1.0 / ratio);
+    particle_mass = particle_mass.get<double>() / ratio;
+    particles = value;
+    for (const char* pointer : {"/sph/h_min", "/gravity/softening"}) {
+        json& length = existing_field(scene, axis, pointer);
+        length = length.get<double>() * spacing_factor;
+    }
+}
+
 // One seed for every random draw, so that a seed axis gives independent realisations.
 void apply_seed(const Presets&, json& scene, const Axis& axis, const json& value) {
     if (!value.is_number_integer() || value < 0)
@@ -169,6 +190,7 @@ const std::map<std::string, Preset, std::less<>>& preset_table() {
         {"mach_number", apply_mach_number},
         {"n_hot_factor", apply_n_hot_factor},
         {"rho_hot_factor", apply_rho_hot_factor},
+        {"clump_particles", apply_clump_particles},
         {"seed", apply_seed},
         {"settings", apply_settings}};
     return table;

@@ -25,6 +25,8 @@ namespace remora::campaign {
 //   - "n_hot_factor" f (Table 2): the medium's particle count times f at fixed overdensity;
 //   - "rho_hot_factor" f (Table 3): the medium's particle count and overdensity both times f,
 //     so the particle mass is unchanged;
+//   - "clump_particles" N (issue 21): the same clump mass in N particles, the particle mass
+//     times N0/N and h_min and the softening times (N0/N)^(1/3), N0 the base scene's count;
 //   - "seed" s: the scene's, the glass's and the clump's seeds all set to s;
 //   - "settings": a name of the presets' settings (paper, reference, fast), or an object of
 //     JSON pointers -> values, written into the scene.

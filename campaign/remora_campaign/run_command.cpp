@@ -81,6 +81,20 @@ std::vector<Job> restrict_jobs(const CampaignSpec& spec, std::vector<Job> jobs,
     return jobs;
 }
 
+// The local backend leaves the spec's slurm_only points to a cluster, and says so (also with
+// --quiet, since a table missing those cells needs the reason).
+std::vector<Job> without_slurm_only(const CampaignSpec& spec, std::vector<Job> jobs,
+                                    const RunOptions& options) {
+    const auto skipped = std::erase_if(jobs, [&](const Job& job) { return is_slurm_only(spec, job); });
+    if (skipped > 0)
+        std::fprintf(stderr,
+                     "%s: %zu %s marked slurm_only in the spec, too costly here, and left out; "
+                     "`campaign run %s --backend slurm` runs them\n",
+                     spec.name.c_str(), static_cast<std::size_t>(skipped),
+                     skipped == 1 ? "point is" : "points are", options.spec.c_str());
+    return jobs;
+}
+
 // What a run has to do: the jobs to start, the jobs already in Slurm's hands, and how many
 // of this run's points are cached, failed before (and not retried) or damaged (and rerun).
 struct Work {
@@ -320,7 +334,8 @@ bool report_failures(Store& store, const CampaignSpec& spec, const std::vector<J
 int run_campaign(const CommonOptions& common, const RunOptions& options) {
     check_backend_flags(options);
     const CampaignSpec spec = load_campaign(find_campaign_file(options.spec));
-    const std::vector<Job> jobs = restrict_jobs(spec, expand_jobs(spec), options.only);
+    std::vector<Job> jobs = restrict_jobs(spec, expand_jobs(spec), options.only);
+    if (options.backend != "slurm") jobs = without_slurm_only(spec, std::move(jobs), options);
     const fs::path solver = fs::absolute(solver_of(common));
     const std::string version = solver_version(solver);
     const int local_jobs = options.jobs > 0 ? options.jobs : spec.jobs;

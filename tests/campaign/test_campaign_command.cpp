@@ -191,6 +191,23 @@ TEST_F(CampaignCommand, OnlyWithAnUnknownAxisOrValueExitsTwo) {
     EXPECT_EQ(solver_calls(), 0);
 }
 
+TEST_F(CampaignCommand, LocalRunsLeaveSlurmOnlyPointsOutAndSaySo) {
+    const std::string spec = "'" + (fixtures / "slurm_only.json").string() + "'";
+    const Outcome local = run(options() + " run " + spec + " --quiet");
+    ASSERT_EQ(local.exit_code, 0) << local.output;
+    EXPECT_NE(local.output.find("2 points are marked slurm_only"), std::string::npos)
+        << local.output;
+    EXPECT_EQ(solver_calls(), 2);
+    EXPECT_EQ(scalar(database, "SELECT COUNT(*) FROM campaign_jobs WHERE coordinates_json "
+                               "LIKE '%\"seed\":2%'"),
+              "0");
+    const Outcome bad =
+        run(options() + " run '" + (fixtures / "bad_slurm_only.json").string() + "'");
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.output.find("/slurm_only/seed"), std::string::npos) << bad.output;
+    EXPECT_NE(bad.output.find("no value 7"), std::string::npos) << bad.output;
+}
+
 TEST_F(CampaignCommand, BadSpecsExitTwoNamingTheField) {
     const Outcome axis = run(options() + " run '" + (fixtures / "bad_axis.json").string() + "'");
     EXPECT_EQ(axis.exit_code, 2);

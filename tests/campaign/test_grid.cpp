@@ -253,6 +253,32 @@ TEST(Expand, RhoHotFactorScalesParticlesAndOverdensity) {
     }
 }
 
+TEST(Expand, ClumpParticlesKeepTheClumpMassAndScaleItsLengthsWithTheSpacing) {
+    const std::vector<GridPoint> points = expand(
+        study_presets(), resolved_drag_scene(), {{"clump", "clump_particles", {100, 800, 6400}}});
+    const json& base = resolved_drag_scene();
+    const double base_mass = base["/initial_conditions/clump/particle_mass"_json_pointer];
+    const double base_h_min = base["/sph/h_min"_json_pointer];
+    const double base_softening = base["/gravity/softening"_json_pointer];
+    const double counts[] = {100, 800, 6400};
+    const double spacing[] = {1.0, 0.5, 0.25}; // (100 / N)^(1/3)
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const json& scene = points[i].scene;
+        const double mass = scene["/initial_conditions/clump/particle_mass"_json_pointer];
+        EXPECT_EQ(scene["/initial_conditions/clump/particles"_json_pointer], counts[i]);
+        EXPECT_DOUBLE_EQ(mass * counts[i], base_mass * 100.0);
+        EXPECT_DOUBLE_EQ(scene["/sph/h_min"_json_pointer].get<double>(), base_h_min * spacing[i]);
+        EXPECT_DOUBLE_EQ(scene["/gravity/softening"_json_pointer].get<double>(),
+                         base_softening * spacing[i]);
+        EXPECT_EQ(scene["/initial_conditions/clump/initial_radius"_json_pointer],
+                  base["/initial_conditions/clump/initial_radius"_json_pointer]);
+    }
+    for (const json& bad : {json(0), json(2.5), json("800")})
+        EXPECT_THROW(expand(study_presets(), resolved_drag_scene(),
+                            {{"clump", "clump_particles", {bad}}}),
+                     std::invalid_argument);
+}
+
 TEST(Expand, FactorsMustBePositive) {
     EXPECT_THROW(expand(study_presets(), resolved_drag_scene(), {{"n_hot", "n_hot_factor", {0}}}),
                  std::invalid_argument);

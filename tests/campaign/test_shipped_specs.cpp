@@ -56,7 +56,9 @@ TEST(ShippedSpecs, EachExpandsIntoItsGrid) {
                                                       {"mach_scan_weighted_count", 16},
                                                       {"symmetrisation_weighted_count", 4},
                                                       {"symmetrisation_free_weighted_count", 12},
-                                                      {"clump_profile_weighted_count", 9}};
+                                                      {"clump_profile_weighted_count", 9},
+                                                      {"convergence", 45},
+                                                      {"convergence_scatter", 18}};
     for (const auto& entry : fs::directory_iterator(REMORA_CAMPAIGN_SPECS_DIR)) {
         if (entry.path().extension() != ".json") continue;
         const std::string name = entry.path().stem().string();
@@ -89,6 +91,25 @@ TEST(ShippedSpecs, TheStudysSharedCellsAreOneRun) {
                           std::inserter(common, common.begin()));
     ASSERT_EQ(common.size(), 1u) << "the arithmetic, compact, seed-1 Mach 1 run";
     EXPECT_TRUE(scheme.contains(*common.begin()));
+}
+
+// The convergence grid's x1, 100-particle cells are Table 2's seed-1 jobs (clump_particles at
+// the base count changes nothing), and its scatter campaign shares its x1 cells.
+TEST(ShippedSpecs, ConvergenceSharesTable2sCellsAndItsScatterCampaignsCells) {
+    const std::set<std::string> table2 = ids_of(jobs_of("table2"));
+    const std::vector<Job> grid = jobs_of("convergence");
+    std::set<std::string> base_cells, x1_cells;
+    for (const Job& job : grid) {
+        if (job.coordinates["n_hot_factor"] != 1) continue;
+        x1_cells.insert(job.id);
+        if (job.coordinates["clump_particles"] == 100) base_cells.insert(job.id);
+    }
+    EXPECT_EQ(base_cells.size(), 3u);
+    EXPECT_TRUE(contains_all(table2, base_cells));
+    std::size_t shared = 0;
+    for (const std::string& id : ids_of(jobs_of("convergence_scatter")))
+        shared += x1_cells.contains(id);
+    EXPECT_EQ(shared, 6u) << "3 regimes x the 100- and 800-particle clumps, seed 1";
 }
 
 // The scheme-space campaigns reuse scheme_space's runs wherever they hold the same point: the

@@ -1,9 +1,35 @@
 #include "remora/measure/clump_tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace remora::measure {
+namespace {
+
+// The clump's half-mass and outermost radii about its centre of mass, by minimum image. The
+// clump's particles are of equal mass, so the half-mass radius is the median distance.
+void measure_clump_size(const Particles& particles, const Box& box, ClumpSample& sample) {
+    const auto& phase = particles[Field::phase];
+    const Field coordinates[] = {Field::position_x, Field::position_y, Field::position_z};
+    std::vector<double> radii;
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        if (phase[i] != 1.0) continue;
+        double squared = 0.0;
+        for (int a = 0; a < 3; ++a) {
+            const double d = box.separation(particles[coordinates[a]][i], sample.position[a], a);
+            squared += d * d;
+        }
+        radii.push_back(std::sqrt(squared));
+    }
+    const auto middle = radii.begin() + static_cast<std::ptrdiff_t>(radii.size() / 2);
+    std::nth_element(radii.begin(), middle, radii.end());
+    sample.half_mass_radius = *middle;
+    sample.outer_radius = *std::max_element(middle, radii.end());
+}
+
+} // namespace
 
 ClumpSample sample_clump(const Particles& particles, const Box& box, double time,
                          const Vector3& forcing_force) {
@@ -54,6 +80,7 @@ ClumpSample sample_clump(const Particles& particles, const Box& box, double time
         speed_squared += sample.relative_velocity[a] * sample.relative_velocity[a];
     }
     sample.speed = std::sqrt(speed_squared);
+    measure_clump_size(particles, box, sample);
     return sample;
 }
 
@@ -69,7 +96,9 @@ ClumpSeriesWriter::ClumpSeriesWriter(const std::filesystem::path& file, const Ou
     for (const char* axis : {"forcing_fx", "forcing_fy", "forcing_fz"})
         stream_ << ',' << units.column(axis, Quantity::force);
     stream_ << ',' << units.column("mean_h_clump", Quantity::length) << ','
-            << units.column("mean_h_hot", Quantity::length) << ",remoras\n";
+            << units.column("mean_h_hot", Quantity::length) << ','
+            << units.column("half_mass_radius", Quantity::length) << ','
+            << units.column("outer_radius", Quantity::length) << ",remoras\n";
 }
 
 void ClumpSeriesWriter::write(const ClumpSample& s) {
@@ -85,6 +114,7 @@ void ClumpSeriesWriter::write(const ClumpSample& s) {
     for (const double f : s.forcing_force)
         stream_ << ',' << f * to_force;
     stream_ << ',' << s.mean_h_clump * to_length << ',' << s.mean_h_hot * to_length << ','
+            << s.half_mass_radius * to_length << ',' << s.outer_radius * to_length << ','
             << s.remoras << '\n';
 }
 

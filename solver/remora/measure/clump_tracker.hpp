@@ -1,6 +1,8 @@
 #pragma once
 // Per-step measurements of a drag scene: the clump's centre of mass, its velocity relative to
-// the hot gas's bulk velocity, the forcing force, and the mean smoothing length of each phase.
+// the hot gas's bulk velocity, the forcing force, the mean smoothing length of each phase, and
+// the clump's own size (its half-mass and outermost radii about the centre of mass), which the
+// solid-sphere reference of the convergence study needs (issue 21).
 #include "remora/core/box.hpp"
 #include "remora/core/particles.hpp"
 #include "remora/spec/output_units.hpp"
@@ -22,6 +24,8 @@ struct ClumpSample {
     double clump_mass = 0.0;
     double mean_h_clump = 0.0;
     double mean_h_hot = 0.0;
+    double half_mass_radius = 0.0; // the median clump particle's distance from the centre
+    double outer_radius = 0.0;     // the outermost clump particle's
     long remoras = 0; // filled by RemoraTracker
 };
 

@@ -76,6 +76,8 @@ nlohmann::json summarise_drag(const std::vector<ClumpSample>& samples, const Sce
         {"h_clump", h_clump},
         {"h_hot", h_hot},
         {"h_ij", h_ij},
+        {"clump_half_mass_radius", mean_after(samples, t_start, &ClumpSample::half_mass_radius)},
+        {"clump_outer_radius", mean_after(samples, t_start, &ClumpSample::outer_radius)},
         {"symmetrisation", to_string(scene.sph.symmetrisation)}};
 
     double r_eff = not_measured;

@@ -8,7 +8,8 @@
 // record says so and why. Constant-velocity runs: R_eff = sqrt(F / (pi rho V^2)) from the mean
 // forcing force after the transient. h_clump and h_hot are time means over the same window;
 // h_ij combines them under the run's symmetrisation (kernel averaging: the arithmetic mean,
-// which its viscosity uses).
+// which its viscosity uses). The clump's half-mass and outermost radii are time means over the
+// same window.
 #include "remora/measure/clump_tracker.hpp"
 #include "remora/spec/scene.hpp"
 

@@ -50,7 +50,7 @@ Unit unit_of(UnitSystemName system, Quantity quantity) {
 
 // Every dimensional number of a result record (app/run.cpp, measure/drag_summary.cpp, ic/drag_scene.cpp),
 // by JSON pointer. Fields absent from a record (a free clump has no force) are skipped.
-constexpr std::array<std::pair<std::string_view, Quantity>, 29> result_fields{{
+constexpr std::array<std::pair<std::string_view, Quantity>, 31> result_fields{{
     {"/time", Quantity::time},
     {"/conservation/energy_initial", Quantity::energy},
     {"/conservation/energy_final", Quantity::energy},
@@ -65,6 +65,8 @@ constexpr std::array<std::pair<std::string_view, Quantity>, 29> result_fields{{
     {"/drag/r_eff", Quantity::length},
     {"/drag/early_radius", Quantity::length},
     {"/drag/local_radius_median", Quantity::length},
+    {"/drag/clump_half_mass_radius", Quantity::length},
+    {"/drag/clump_outer_radius", Quantity::length},
     {"/drag/force/mean", Quantity::force},
     {"/drag/force/standard_error", Quantity::force},
     {"/drag/fit/t_start", Quantity::time},
