@@ -4,16 +4,21 @@ number is computed from the runs (remora_study/analysis.py and its kin), and the
 them is chosen by the analysis's verdicts (remora_study/prose.py and its kin).
 
   report.py --db results/remora.sqlite --figures results/figures --out results/REPORT.md \
-      --scheme-db results/scheme_space/remora.sqlite
+      --scheme-db results/scheme_space/remora.sqlite \
+      --convergence-db results/convergence/remora.sqlite --convergence-csv results/convergence.csv
 
 The section "What sets the drag" comes from the scheme-space database (`make scheme-space`),
-when it exists; a section whose runs are in neither database is left out.
+and "How the numerical drag converges", with its CSV and figure, from the convergence
+database (`make convergence`), each when it exists; a section whose runs are in no database
+is left out.
 """
+import csv
 import sys
 from datetime import datetime, timezone
 from pathlib import Path
 
-from remora_study import (analysis, loading, markdown, prose, rule_analysis, rule_prose,
+from remora_study import (analysis, convergence_analysis, convergence_figure,
+                          convergence_prose, loading, markdown, prose, rule_analysis, rule_prose,
                           scheme_space_analysis, scheme_space_prose)
 
 
@@ -51,11 +56,33 @@ def scheme_space_section(document, scheme_database):
     scheme_space_prose.section(document, space)
 
 
+def convergence_section(document, convergence_database, csv_file):
+    """"How the numerical drag converges", its CSV and its figure, from the convergence
+    database where it exists."""
+    if not Path(convergence_database).exists():
+        print(f"report: no {convergence_database}, so no 'How the numerical drag converges' "
+              "section (`make convergence` makes it)", file=sys.stderr)
+        return
+    data = convergence_analysis.analyse(loading.Database(convergence_database))
+    if data is not None:
+        with open(csv_file, "w", newline="") as stream:
+            writer = csv.DictWriter(stream, fieldnames=convergence_analysis.CSV_COLUMNS)
+            writer.writeheader()
+            writer.writerows(convergence_analysis.csv_rows(data))
+        print(f"wrote {csv_file}")
+        document.figures.mkdir(parents=True, exist_ok=True)
+        convergence_figure.plane(data, document.figures / convergence_prose.FIGURE)
+        convergence_figure.axes_figure(data, document.figures / convergence_prose.AXES_FIGURE)
+    convergence_prose.section(document, data)
+
+
 def main():
-    arguments = markdown.report_arguments(__doc__, "--figures", "--scheme-db")
+    arguments = markdown.report_arguments(__doc__, "--figures", "--scheme-db",
+                                          "--convergence-db", "--convergence-csv")
     document = markdown.Document(arguments.figures, arguments.out)
     study_sections(document, loading.Database(arguments.db))
     scheme_space_section(document, arguments.scheme_db)
+    convergence_section(document, arguments.convergence_db, arguments.convergence_csv)
     document.add(f"\n*Generated {datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC.*")
     document.write()
 

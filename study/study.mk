@@ -2,7 +2,8 @@
 # top-level Makefile (which defines BUILD_DIR, JOBS, deps and build). Campaigns are named bare
 # (`table2.json`): the campaign binary finds them among the study's specs. The scripts are in
 # study/; what they write is in results/.
-.PHONY: reproduce campaigns figures report speed time-steps estimators scheme-space clump-heating
+.PHONY: reproduce campaigns figures report speed time-steps estimators scheme-space clump-heating \
+	convergence
 
 PYTHON := /usr/bin/python3
 CAMPAIGN := $(BUILD_DIR)/campaign/campaign
@@ -28,6 +29,7 @@ endif
 DATABASE := $(RESULTS)/remora.sqlite
 FIGURES := $(RESULTS)/figures
 SCHEME_SPACE_DATABASE := results/scheme_space/remora.sqlite
+CONVERGENCE_DATABASE := results/convergence/remora.sqlite
 
 # The wall time after the build goes to reproduce_time.txt; the start is kept in a file, not
 # on the $(MAKE) line, so that `make -n reproduce` (which runs that line) writes nothing.
@@ -49,11 +51,13 @@ campaigns: build
 figures: deps
 	$(PYTHON) $(STUDY)/figures.py --db $(DATABASE) --out $(FIGURES)
 
-# REPORT.md's one writer; "What sets the drag" comes from the scheme-space database when it
-# exists.
+# REPORT.md's one writer; "What sets the drag" comes from the scheme-space database and "How
+# the numerical drag converges", with results/convergence.csv, from the convergence database,
+# each when it exists.
 report: deps
 	$(PYTHON) $(STUDY)/report.py --db $(DATABASE) --figures $(FIGURES) \
-		--out $(RESULTS)/REPORT.md --scheme-db $(SCHEME_SPACE_DATABASE)
+		--out $(RESULTS)/REPORT.md --scheme-db $(SCHEME_SPACE_DATABASE) \
+		--convergence-db $(CONVERGENCE_DATABASE) --convergence-csv results/convergence.csv
 ifdef QUICK
 	if [ -f results/remora.sqlite ]; then $(PYTHON) $(STUDY)/compare.py \
 		--full results/remora.sqlite --quick $(DATABASE) --out $(RESULTS)/COMPARISON.md; fi
@@ -113,3 +117,13 @@ scheme-space: build
 clump-heating: build
 	$(PYTHON) $(STUDY)/clump_heating.py --solver $(BUILD_DIR)/solver/solver \
 		--out results/clump_heating.md
+
+# How the numerical drag converges (issue 21): the convergence grid's cells that fit a
+# workstation (its slurm_only ones are left to `campaign run convergence.json --backend
+# slurm`) and the x1 cells' seeds, into results/convergence/; then the report, whose section
+# and results/convergence.csv come from that database, where the study's database is here.
+convergence: build
+	mkdir -p results/convergence
+	$(CAMPAIGN) --db $(CONVERGENCE_DATABASE) run convergence.json --quiet
+	$(CAMPAIGN) --db $(CONVERGENCE_DATABASE) run convergence_scatter.json --quiet
+	if [ -f $(DATABASE) ]; then $(MAKE) --no-print-directory report; fi

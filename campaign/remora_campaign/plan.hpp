@@ -47,8 +47,8 @@ struct CostEstimate {
 // A job's cost from the recorded run nearest to it, the one whose scene differs from the
 // job's in the fewest fields (the newest of equals): its time per particle per step, times the
 // job's particles (the recorded run's, scaled by the scene's particle counts, the fields named
-// "particles") and expected steps (the recorded run's, scaled by the scene's t_end and capped
-// at its max_steps). Nothing when there is no recorded run.
+// "particles") and expected steps (the recorded run's, scaled by the scene's t_end and by the
+// inverse of its h_min, and capped at its max_steps). Nothing when there is no recorded run.
 std::optional<CostEstimate> estimate_cost(const nlohmann::json& scene,
                                           const std::vector<RecordedRun>& runs);
 

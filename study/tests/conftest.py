@@ -55,7 +55,7 @@ class FixtureDatabase:
         self.job_numbers = itertools.count(1)
 
     def add_run(self, campaign, coordinates, drag=None, status="done", wall_time_s=10.0,
-                job_id=None, clump=None, snapshots=(), scene=None):
+                job_id=None, clump=None, snapshots=(), scene=None, particles=None):
         """One run of a campaign at the given grid coordinates (and resolved scene, if given),
         its record listing the given snapshot files (for the test to write into
         run_directory); returns its job id."""
@@ -76,6 +76,8 @@ class FixtureDatabase:
                       "initial_conditions": {"removed_medium_particles": 1,
                                              "clump": clump or {"half_mass_radius": 0.04,
                                                                 "radius": 0.06}}}
+            if particles is not None:
+                result["particles"] = particles
             self.connection.execute(
                 "INSERT INTO results (job_id, solver_version, result_json, wall_time_s) "
                 "VALUES (?, ?, ?, ?)", (job_id, SOLVER_VERSION, json.dumps(result), wall_time_s))

@@ -202,7 +202,7 @@ TEST_F(CampaignReporting, PlanShowsEveryPointItsStateAndTheCostOfWhatWouldRun) {
     EXPECT_NE(stale.output.find("stale    -    " + cached), std::string::npos) << stale.output;
 }
 
-// The estimate scales the nearest recorded run by the job's particle counts and t_end.
+// The estimate scales the nearest recorded run by the job's particle counts, t_end and h_min.
 TEST(CostEstimate, ScalesTheNearestRunByParticlesAndSteps) {
     const nlohmann::json recorded_scene = {
         {"seed", 1},
@@ -220,6 +220,15 @@ TEST(CostEstimate, ScalesTheNearestRunByParticlesAndSteps) {
     EXPECT_DOUBLE_EQ(estimate->seconds, 20.0 * 2.0 * 1.5);
     EXPECT_EQ(estimate->basis,
               "like job abcdef012345 (2 scene fields differ; particles x2; steps x1.5)");
+    // A floor half as long: twice the steps.
+    nlohmann::json finer = scene;
+    finer["sph"]["h_min"] = 0.01;
+    std::vector<remora::campaign::RecordedRun> floored = runs;
+    nlohmann::json floored_scene = recorded_scene;
+    floored_scene["sph"]["h_min"] = 0.02;
+    floored[1].flat_scene = floored_scene.flatten();
+    EXPECT_DOUBLE_EQ(remora::campaign::estimate_cost(finer, floored)->seconds,
+                     20.0 * 2.0 * 1.5 * 2.0);
     scene["integrator"]["max_steps"] = 150;
     EXPECT_DOUBLE_EQ(remora::campaign::estimate_cost(scene, runs)->seconds, 20.0 * 2.0 * 0.5);
     EXPECT_FALSE(remora::campaign::estimate_cost(scene, {}).has_value());
