@@ -45,8 +45,8 @@ def introduction(document, data):
         f"clump {', '.join(str(n) for n in counts)} particles. "
         + ("The 6 400-particle cells are marked `slurm_only` in the spec and did not run here: "
            "that clump collapses inside one smoothing length of itself, so every clump "
-           "particle is a neighbour of every other (6 400² pairs a step, about 5 s a step on "
-           "one core, hours a cell); `campaign run convergence.json --backend slurm` runs them.\n"
+           "particle is a neighbour of every other (6 400² pairs a step, against 800² for the "
+           "800-particle clump); `campaign run convergence.json --backend slurm` runs them.\n"
            if 6400 not in counts else "\n"))
 
 
