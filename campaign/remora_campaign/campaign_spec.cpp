@@ -102,7 +102,10 @@ nlohmann::json extended_document(const fs::path& file, nlohmann::json document, 
 std::map<std::string, std::vector<nlohmann::json>> slurm_only_points(const CampaignSpec& spec,
                                                                      const nlohmann::json& field) {
     std::map<std::string, std::vector<nlohmann::json>> points;
-    for (const auto& [name, values] : field.items()) {
+    for (const auto& item : field.items()) {
+        // Not a structured binding: Clang 14 cannot capture one in the lambda below.
+        const std::string name = item.key();
+        const nlohmann::json& values = item.value();
         const auto axis = std::find_if(spec.axes.begin(), spec.axes.end(),
                                        [&](const Axis& a) { return a.name == name; });
         const std::string where = spec.file.string() + ": at /slurm_only/" + name + ": ";
