@@ -71,6 +71,11 @@ class ConvergenceCell:
         return self.mean_of("clump_outer_radius")
 
     @property
+    def h_min(self):
+        """The h floor, which bounds h_ij from below (both phases' h are at least it)."""
+        return self.runs[0].scene["sph"]["h_min"]
+
+    @property
     def remoras(self):
         return self._mean(lambda run: run.drag["remoras"]["mean"])[0]
 
@@ -258,6 +263,12 @@ def analyse(database):
             target = SPHERE_FACTOR * finest.sphere_radius(drag[regime]["value"])
             crossings[(regime, count)] = (target, fit is not None, crossing_h_ij(fit, target))
     (slope, slope_error), largest = cost_exponent(cells)
+    series_cost = {}
+    for regime in REGIMES:
+        for count in sorted({c.clump_particles for c in cells}):
+            series = [c for c in cells if c.regime == regime and c.clump_particles == count]
+            if len(series) >= 3:
+                series_cost[(regime, count)] = cost_exponent(series)[0]
     excesses = excess(cells)
     excess_trends = {}
     for count in sorted({key[1] for key in excesses}):
@@ -273,6 +284,7 @@ def analyse(database):
             "remora_trends": trends(cells, lambda c: c.remoras),
             "excess": excesses, "excess_trends": excess_trends, "drag": drag, "scatter": scatter, "fits": fits,
             "crossings": crossings, "cost_exponent": slope, "cost_exponent_error": slope_error,
+            "series_cost_exponents": series_cost,
             "largest": largest}
 
 

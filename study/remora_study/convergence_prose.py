@@ -210,6 +210,8 @@ def crossings(document, data):
                   if c.r_eff <= SPHERE_FACTOR * c.sphere_radius(data["drag"][regime]["value"])]
         reach = ("no fit (too few cells)" if not fitted else
                  "never (R_phys above it)" if h_cross is None
+                 else f"{kpc(h_cross)} kpc, below the floor: h_ij ≥ h_min = "
+                      f"{kpc(finest.h_min)} kpc at this clump count" if h_cross < finest.h_min
                  else f"{kpc(h_cross)} kpc" + (
                      f", n_hot x{g((finest.h_ij / h_cross) ** 3 * finest.n_hot_factor, 2)}"
                      if h_cross < finest.h_ij else " (inside the runs)"))
@@ -265,7 +267,14 @@ def cost(document, data):
         f"the cells (one core each, two at a time). The costliest run: Mach "
         f"{REGIMES[largest.regime]}, hot x{g(largest.n_hot_factor)}, "
         f"{largest.clump_particles}-particle clump, {largest.particles} particles, "
-        f"{g(largest.wall_time_s, 3)} s.\n")
+        f"{g(largest.wall_time_s, 3)} s. Along the hot axis alone, per regime and clump count "
+        "(the steps grow with the hot resolution too; a clump's own pairs, N_clump² a step "
+        "where the clump sits inside one smoothing length, are a cost that does not grow with "
+        "N and may flatten the larger clump's slope):\n")
+    document.add(table(["Mach", "N_clump", "k in wall ∝ N^k"],
+                       [[REGIMES[regime], count, pm(k, error, 3)]
+                        for (regime, count), (k, error) in
+                        data["series_cost_exponents"].items()]))
 
 
 def section(document, data):
