@@ -237,10 +237,11 @@ std::optional<CostEstimate> estimate_cost(const nlohmann::json& scene,
     const double particle_factor =
         ratio(named_particles(flat), named_particles(nearest.flat_scene));
     // A drag run's step is set by its clump, at the h floor: the steps go as 1/h_min.
-    double steps = nearest.steps *
-                   ratio(number_at(flat, "/integrator/t_end"),
-                         number_at(nearest.flat_scene, "/integrator/t_end")) *
-                   ratio(number_at(nearest.flat_scene, "/sph/h_min"), number_at(flat, "/sph/h_min"));
+    double steps =
+        nearest.steps *
+        ratio(number_at(flat, "/integrator/t_end"),
+              number_at(nearest.flat_scene, "/integrator/t_end")) *
+        ratio(number_at(nearest.flat_scene, "/sph/h_min"), number_at(flat, "/sph/h_min"));
     if (const auto cap = number_at(flat, "/integrator/max_steps")) steps = std::min(steps, *cap);
     const double step_factor = nearest.steps > 0 ? steps / nearest.steps : 1.0;
     return CostEstimate{

@@ -85,7 +85,8 @@ std::vector<Job> restrict_jobs(const CampaignSpec& spec, std::vector<Job> jobs,
 // --quiet, since a table missing those cells needs the reason).
 std::vector<Job> without_slurm_only(const CampaignSpec& spec, std::vector<Job> jobs,
                                     const RunOptions& options) {
-    const auto skipped = std::erase_if(jobs, [&](const Job& job) { return is_slurm_only(spec, job); });
+    const auto skipped =
+        std::erase_if(jobs, [&](const Job& job) { return is_slurm_only(spec, job); });
     if (skipped > 0)
         std::fprintf(stderr,
                      "%s: %zu %s marked slurm_only in the spec, too costly here, and left out; "

@@ -250,9 +250,9 @@ def shell(document, data):
         if regime != "mach_1/3":
             continue
         supersonic = by_key.get(("mach_2", factor, count))
-        excess = (c.r_eff / c.h_ij) / (supersonic.r_eff / supersonic.h_ij) if supersonic else math.nan
         transonic = by_key.get(("mach_1", factor, count))
-        rows.append([f"x{g(factor)}", count, kpc(c.h_ij), g(c.r_eff / c.h_ij), g(excess),
+        rows.append([f"x{g(factor)}", count, kpc(c.h_ij), g(c.r_eff / c.h_ij),
+                     g(data["excess"].get((factor, count))),
                      g(c.remoras, 2), g(transonic.remoras, 2) if transonic else "—",
                      g(supersonic.remoras, 2) if supersonic else "—"])
     document.add(table(["hot", "N_clump", "h_ij (kpc)", "Mach 1/3 R_eff/h_ij",

@@ -254,8 +254,8 @@ TEST(Expand, RhoHotFactorScalesParticlesAndOverdensity) {
 }
 
 TEST(Expand, ClumpParticlesKeepTheClumpMassAndScaleItsLengthsWithTheSpacing) {
-    const std::vector<GridPoint> points = expand(
-        study_presets(), resolved_drag_scene(), {{"clump", "clump_particles", {100, 800, 6400}}});
+    const std::vector<GridPoint> points = expand(study_presets(), resolved_drag_scene(),
+                                                 {{"clump", "clump_particles", {100, 800, 6400}}});
     const json& base = resolved_drag_scene();
     const double base_mass = base["/initial_conditions/clump/particle_mass"_json_pointer];
     const double base_h_min = base["/sph/h_min"_json_pointer];
@@ -274,9 +274,9 @@ TEST(Expand, ClumpParticlesKeepTheClumpMassAndScaleItsLengthsWithTheSpacing) {
                   base["/initial_conditions/clump/initial_radius"_json_pointer]);
     }
     for (const json& bad : {json(0), json(2.5), json("800")})
-        EXPECT_THROW(expand(study_presets(), resolved_drag_scene(),
-                            {{"clump", "clump_particles", {bad}}}),
-                     std::invalid_argument);
+        EXPECT_THROW(
+            expand(study_presets(), resolved_drag_scene(), {{"clump", "clump_particles", {bad}}}),
+            std::invalid_argument);
 }
 
 TEST(Expand, FactorsMustBePositive) {

@@ -4,11 +4,13 @@
 #include "remora/integrate/simulation.hpp"
 #include "remora/integrate/step_loop.hpp"
 #include "remora/io/progress.hpp"
+#include "remora/measure/clump_tracker.hpp"
 #include "remora/spec/units.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 namespace remora {
 
@@ -72,16 +74,16 @@ void scale_position(Particles& particles, std::size_t i, double factor) {
         particles[x][i] *= factor;
 }
 
-ClumpReport measure(const Particles& particles, long steps) {
+ClumpReport clump_report(const Particles& particles, long steps) {
     std::vector<double> radii;
     for (std::size_t i = 0; i < particles.size(); ++i)
         radii.push_back(distance_from_origin(particles, i));
-    std::sort(radii.begin(), radii.end());
+    const measure::ClumpSize size = measure::clump_size(std::move(radii));
     const auto& density = particles[Field::density];
     const auto& h = particles[Field::smoothing_length];
     ClumpReport report;
-    report.radius = radii.back();
-    report.half_mass_radius = radii[radii.size() / 2];
+    report.radius = size.outer_radius;
+    report.half_mass_radius = size.half_mass_radius;
     report.central_density = *std::max_element(density.begin(), density.end());
     for (const double value : h)
         report.mean_smoothing_length += value / static_cast<double>(h.size());
@@ -218,7 +220,7 @@ RelaxedClump make_clump(const Scene& scene, const ClumpConfig& clump, double mea
     progress.finish(simulation.steps(), simulation.time());
     RelaxedClump relaxed{simulation.particles(), {}};
     centre(relaxed.particles);
-    relaxed.report = measure(relaxed.particles, simulation.steps());
+    relaxed.report = clump_report(relaxed.particles, simulation.steps());
     if (clump.profile == ClumpProfile::compact) return relaxed;
 
     const ClumpReport compact = relaxed.report;
@@ -227,7 +229,7 @@ RelaxedClump make_clump(const Scene& scene, const ClumpConfig& clump, double mea
     // first guess of h.
     const Simulation spread(isolated, std::move(relaxed.particles));
     relaxed.particles = spread.particles();
-    relaxed.report = measure(relaxed.particles, compact.steps);
+    relaxed.report = clump_report(relaxed.particles, compact.steps);
     relaxed.report.diffuse_core =
         balance(relaxed.particles, scene.gravity, compact.half_mass_radius, compact.radius);
     return relaxed;

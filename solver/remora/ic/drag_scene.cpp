@@ -1,12 +1,14 @@
 #include "remora/ic/drag_scene.hpp"
 
 #include "remora/ic/phase_file.hpp"
+#include "remora/measure/clump_tracker.hpp"
 #include "remora/spec/units.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace remora {
 
@@ -65,10 +67,10 @@ ClumpReport measure_placed_clump(const Particles& clump, const Vector3& centre, 
                                    box.separation(clump[Field::position_z][i], centre[2], 2)));
         mean_h += clump[Field::smoothing_length][i] / static_cast<double>(clump.size());
     }
-    std::sort(radii.begin(), radii.end());
+    const measure::ClumpSize size = measure::clump_size(std::move(radii));
     ClumpReport report;
-    report.radius = radii.back();
-    report.half_mass_radius = radii[radii.size() / 2];
+    report.radius = size.outer_radius;
+    report.half_mass_radius = size.half_mass_radius;
     report.central_density = std::numeric_limits<double>::quiet_NaN();
     report.mean_smoothing_length = mean_h;
     return report;

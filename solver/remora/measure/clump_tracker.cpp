@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace remora::measure {
 namespace {
 
-// The clump's half-mass and outermost radii about its centre of mass, by minimum image. The
-// clump's particles are of equal mass, so the half-mass radius is the median distance.
+// The clump's half-mass and outermost radii about its centre of mass, by minimum image.
 void measure_clump_size(const Particles& particles, const Box& box, ClumpSample& sample) {
     const auto& phase = particles[Field::phase];
     const Field coordinates[] = {Field::position_x, Field::position_y, Field::position_z};
@@ -23,13 +23,19 @@ void measure_clump_size(const Particles& particles, const Box& box, ClumpSample&
         }
         radii.push_back(std::sqrt(squared));
     }
-    const auto middle = radii.begin() + static_cast<std::ptrdiff_t>(radii.size() / 2);
-    std::nth_element(radii.begin(), middle, radii.end());
-    sample.half_mass_radius = *middle;
-    sample.outer_radius = *std::max_element(middle, radii.end());
+    const ClumpSize size = clump_size(std::move(radii));
+    sample.half_mass_radius = size.half_mass_radius;
+    sample.outer_radius = size.outer_radius;
 }
 
 } // namespace
+
+ClumpSize clump_size(std::vector<double> distances) {
+    if (distances.empty()) throw std::invalid_argument("a clump without particles has no size");
+    const auto middle = distances.begin() + static_cast<std::ptrdiff_t>(distances.size() / 2);
+    std::nth_element(distances.begin(), middle, distances.end());
+    return {*middle, *std::max_element(middle, distances.end())};
+}
 
 ClumpSample sample_clump(const Particles& particles, const Box& box, double time,
                          const Vector3& forcing_force) {

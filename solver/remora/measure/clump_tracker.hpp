@@ -26,8 +26,16 @@ struct ClumpSample {
     double mean_h_hot = 0.0;
     double half_mass_radius = 0.0; // the median clump particle's distance from the centre
     double outer_radius = 0.0;     // the outermost clump particle's
-    long remoras = 0; // filled by RemoraTracker
+    long remoras = 0;              // filled by RemoraTracker
 };
+
+// The half-mass and outermost radii of a clump of equal-mass particles, from their distances to
+// its centre: the median distance (the element at size/2 in order) and the largest.
+struct ClumpSize {
+    double half_mass_radius = 0.0;
+    double outer_radius = 0.0;
+};
+ClumpSize clump_size(std::vector<double> distances);
 
 // Needs the phase field. The clump is compact, so its centre of mass is taken with minimum-
 // image offsets from its first particle.
