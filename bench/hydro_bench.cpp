@@ -3,7 +3,9 @@
 // particle-update and pair interactions per second. The box is a lattice (rho = P = 1) stirred
 // by random velocities of rms Mach 0.1, advanced by its own Courant step: particles move, and
 // Verlet lists are rebuilt as often as the motion needs. A skin of 0 makes every step a cell
-// search, for comparison. hydro_step_cell_size times the neighbour search's cell side.
+// search, for comparison. hydro_step_cell_size times the neighbour search's cell side, and
+// verlet_list_build one rebuild of the list.
+#include "remora/core/verlet_list.hpp"
 #include "remora/ic/regions.hpp"
 #include "remora/integrate/simulation.hpp"
 
@@ -11,6 +13,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <numeric>
 #include <random>
 
 namespace {
@@ -76,6 +79,33 @@ void hydro_step_cell_size(benchmark::State& state) {
     time_steps(state, state.range(0), uniform_box_scene(state.range(0), 48.0, skin, cell_size));
 }
 
+// One rebuild of the Verlet list (the cell grid and the list's cell search), on the stirred box
+// after one step, at 48 neighbours and the default skin: what a drag run pays at each of the
+// steps where its list ends.
+void verlet_list_build(benchmark::State& state) {
+    omp_set_num_threads(static_cast<int>(state.range(1)));
+    const long particle_count = state.range(0);
+    const remora::Scene scene = uniform_box_scene(
+        particle_count, 48.0, remora::SphConfig{}.neighbour_skin, remora::SphConfig{}.cell_size);
+    const auto& spec = std::get<remora::RegionsInitialConditions>(scene.initial_conditions);
+    remora::Simulation simulation(scene, remora::generate_regions(spec, scene.box, 5.0 / 3.0, 7));
+    const remora::Particles& particles = simulation.particles();
+    const auto& h = particles[remora::Field::smoothing_length];
+    const double mean_h = std::accumulate(h.begin(), h.end(), 0.0) / static_cast<double>(h.size());
+    const double skin = scene.sph.neighbour_skin;
+    remora::CellGrid grid;
+    remora::VerletList list;
+    for (auto _ : state) {
+        grid.build(particles, scene.box, scene.sph.cell_size * (1.0 + skin) * mean_h);
+        list.build(particles, scene.box, grid, skin);
+    }
+    state.counters["ns_per_particle"] =
+        benchmark::Counter(static_cast<double>(state.iterations()) * particle_count * 1e-9,
+                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["pairs_per_particle"] =
+        static_cast<double>(list.pairs().indices.size()) / static_cast<double>(particle_count);
+}
+
 // N (24^3 and 40^3, whole lattices), N_SPH, threads, skin in percent. The same 30 steps from
 // the same start for every thread count, so that they do the same work. UseRealTime: with
 // OpenMP the CPU time of the main thread misleads.
@@ -88,6 +118,13 @@ BENCHMARK(hydro_step)
 
 // The cell side (sph.cell_size, in percent of the mean h) at 40^3 particles, 48 neighbours and
 // one thread, with a cell search every step (skin 0) and with the default list (skin 0.2).
+BENCHMARK(verlet_list_build)
+    ->ArgsProduct({{64000}, {1, 2}})
+    ->ArgNames({"N", "threads"})
+    ->Iterations(20)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 BENCHMARK(hydro_step_cell_size)
     ->ArgsProduct({{64000}, {0, 20}, {100, 150, 200, 300}})
     ->ArgNames({"N", "skin_percent", "cell_size_percent"})

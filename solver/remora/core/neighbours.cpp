@@ -1,5 +1,7 @@
 #include "remora/core/neighbours.hpp"
 
+#include "remora/core/neighbour_simd.hpp"
+
 #include <omp.h>
 
 #include <limits>
@@ -81,21 +83,16 @@ void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, st
     const double* __restrict px = particles.data(Field::position_x);
     const double* __restrict py = particles.data(Field::position_y);
     const double* __restrict pz = particles.data(Field::position_z);
+    const double* __restrict ph = particles.data(Field::smoothing_length);
     std::size_t total = 0;
     grid.for_each_cell_near_cell(cell, radius, [&](std::size_t other) {
         total += grid.cell_end(other) - grid.cell_begin(other);
     });
     if (index.size() < total) {
-        for (std::vector<double>* column : {&x, &y, &z, &distance_squared})
+        for (std::vector<double>* column : {&x, &y, &z, &smoothing_length, &distance_squared})
             column->resize(total);
         index.resize(total);
     }
-    // Raw pointers, so that the stores cannot be taken to alias the vectors' own fields.
-    std::uint32_t* __restrict out_index = index.data();
-    double* __restrict out_x = x.data();
-    double* __restrict out_y = y.data();
-    double* __restrict out_z = z.data();
-    const std::uint32_t* __restrict sorted = order.data();
     // The cells near the cell cover about 2.6 times the volume within radius of its box
     // (cells of 1.8 h, radius 2.4 h): a candidate further from the box than radius is
     // dropped here, once for the cell, rather than for each of its particles. The margin
@@ -104,24 +101,20 @@ void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, st
     const std::array<double, 3> centre = grid.cell_centre(cell);
     const std::array<double, 3> half_size = grid.cell_half_size();
     const std::array<double, 3> thresholds = box.image_thresholds();
-    const double kept_radius_squared = radius * radius * (1.0 + 1e-12);
-    auto gap = [&](double coordinate, int axis) {
-        const double offset =
-            minimum_image(coordinate - centre[axis], box.size[axis], thresholds[axis]);
-        return std::max(std::abs(offset) - half_size[axis], 0.0);
-    };
+    NearBox near{};
+    near.radius_squared = radius * radius * (1.0 + 1e-12);
+    for (int axis = 0; axis < 3; ++axis) {
+        near.centre[axis] = centre[axis];
+        near.half_size[axis] = half_size[axis];
+        near.length[axis] = box.size[axis];
+        near.threshold[axis] = thresholds[axis];
+    }
     std::size_t slot = 0;
     grid.for_each_cell_near_cell(cell, radius, [&](std::size_t other) {
-        const std::uint32_t end = grid.cell_end(other);
-        for (std::uint32_t k = grid.cell_begin(other); k < end; ++k) {
-            const std::uint32_t j = sorted[k];
-            out_index[slot] = j;
-            out_x[slot] = px[j];
-            out_y[slot] = py[j];
-            out_z[slot] = pz[j];
-            const double gx = gap(px[j], 0), gy = gap(py[j], 1), gz = gap(pz[j], 2);
-            slot += gx * gx + gy * gy + gz * gz < kept_radius_squared ? 1 : 0;
-        }
+        slot += gather_near_box(
+            {order.data(), grid.cell_begin(other), grid.cell_end(other), px, py, pz, ph}, near,
+            {index.data() + slot, x.data() + slot, y.data() + slot, z.data() + slot,
+             smoothing_length.data() + slot});
     });
     count = slot;
 }
@@ -152,72 +145,71 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     const auto& order = grid.order();
     const std::size_t count = particles.size();
     const auto threads = static_cast<std::size_t>(omp_get_max_threads());
-    list.thread_indices.resize(threads);
-    list.thread_distances.resize(threads);
-    list.thread_scatter_only.resize(threads);
+    for (auto* buffers : {&list.thread_indices, &list.thread_scatter_indices})
+        buffers->resize(threads);
+    for (auto* buffers : {&list.thread_distances, &list.thread_scatter_distances})
+        buffers->resize(threads);
     // Room in every thread's buffer for all of the last build's pairs: cells go to threads
     // dynamically, so any thread may take any share, and a share that outgrew its buffer
     // would allocate inside the step loop. Grown by half as much again, so that it is rare.
     // Reserved, not resized, so that the pages a thread never fills are never touched. The
-    // buffers keep their size from build to build (list.thread_used counts what this build has
+    // buffers keep their size from build to build (thread_used counts what this build has
     // written), so that each entry is zero-filled once, not once per particle.
     const std::size_t room = list.indices.size();
     list.thread_used.assign(threads, {});
+    list.thread_scatter_used.assign(threads, {});
     for (std::size_t t = 0; t < threads; ++t) {
         list.thread_indices[t].items.reserve(room + room / 2);
         list.thread_distances[t].items.reserve(room + room / 2);
-        list.thread_scatter_only[t].items.reserve(room + room / 2);
     }
     list.gather_thread.resize(count);
     list.gather_start.resize(count);
+    list.scatter_start.resize(count);
+    list.scatter_count.resize(count);
     list.gather_offsets.assign(count + 1, 0);
 
-    // Gather pairs, r < 2 h_i, each flagged when r >= 2 h_j too (i is then only a scatter
-    // neighbour of j), into per-thread buffers in one pass.
+    // Gather pairs, r < 2 reach h_i, and apart those with r >= 2 reach h_j too (i is then
+    // only a scatter neighbour of j), into per-thread buffers in one pass.
     auto radius_of_cell = [&](std::size_t cell) {
         double largest = 0.0;
         for (std::uint32_t k = grid.cell_begin(cell); k < grid.cell_end(cell); ++k)
             largest = std::max(largest, h[order[k]]);
         return 2.0 * reach * largest;
     };
+    // (4 reach reach) h h, as the products were grouped before this constant was taken out of
+    // the pair loop: the same bits decide which pairs are kept.
+    const double four_reach_squared = 4.0 * reach * reach;
     for_each_particle_with_candidates(
         particles, box, grid, radius_of_cell, [&](std::uint32_t i, const CandidateBlock& block) {
             const auto thread = static_cast<std::size_t>(omp_get_thread_num());
             auto& indices = list.thread_indices[thread].items;
             auto& distances = list.thread_distances[thread].items;
-            auto& scatter_only = list.thread_scatter_only[thread].items;
+            auto& scatter_indices = list.thread_scatter_indices[thread].items;
+            auto& scatter_distances = list.thread_scatter_distances[thread].items;
             std::size_t& used = list.thread_used[thread].value;
+            std::size_t& scatter_used = list.thread_scatter_used[thread].value;
+            const std::size_t candidates = block.size();
+            if (indices.size() < used + candidates) {
+                indices.resize(used + candidates);
+                distances.resize(used + candidates);
+            }
+            if (scatter_indices.size() < scatter_used + candidates) {
+                scatter_indices.resize(scatter_used + candidates);
+                scatter_distances.resize(scatter_used + candidates);
+            }
+            const KeptCounts kept = keep_candidates(
+                {block.index.data(), block.distance_squared.data(), block.smoothing_length.data(),
+                 candidates},
+                i, four_reach_squared * h[i] * h[i], four_reach_squared,
+                {indices.data() + used, distances.data() + used,
+                 scatter_indices.data() + scatter_used, scatter_distances.data() + scatter_used});
             list.gather_thread[i] = static_cast<std::uint32_t>(thread);
             list.gather_start[i] = used;
-            const double support_squared = 4.0 * reach * reach * h[i] * h[i];
-            // Every candidate is written and only the pairs within reach are kept, so that no
-            // branch depends on the distances (a third of the candidates are kept).
-            const std::size_t start = used, candidates = block.size();
-            if (indices.size() < start + candidates) {
-                indices.resize(start + candidates);
-                distances.resize(start + candidates);
-                scatter_only.resize(start + candidates);
-            }
-            std::uint32_t* __restrict out_index = indices.data() + start;
-            double* __restrict out_distance = distances.data() + start;
-            char* __restrict out_scatter_only = scatter_only.data() + start;
-            const std::uint32_t* __restrict candidate = block.index.data();
-            const double* __restrict distance_squared = block.distance_squared.data();
-            std::size_t kept = 0;
-            for (std::size_t k = 0; k < candidates; ++k) {
-                const std::uint32_t j = candidate[k];
-                const double r_squared = distance_squared[k];
-                out_index[kept] = j;
-                out_distance[kept] = r_squared;
-                out_scatter_only[kept] = r_squared >= 4.0 * reach * reach * h[j] * h[j];
-                kept += (r_squared < support_squared) & (j != i);
-            }
-            // The list's distances, the square roots of the kept pairs only. The same bits as
-            // distances_from_particle gives: the candidates' squares are Box::separation's.
-            for (std::size_t k = 0; k < kept; ++k)
-                out_distance[k] = std::sqrt(out_distance[k]);
-            used = start + kept;
-            list.gather_offsets[i + 1] = kept;
+            list.gather_offsets[i + 1] = kept.kept;
+            list.scatter_start[i] = scatter_used;
+            list.scatter_count[i] = static_cast<std::uint32_t>(kept.scatter);
+            used += kept.kept;
+            scatter_used += kept.scatter;
         });
     for (std::size_t i = 0; i < count; ++i)
         list.gather_offsets[i + 1] += list.gather_offsets[i];
@@ -226,12 +218,11 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     // own larger h, appended in index order (a serial pass, for reproducibility).
     list.offsets.assign(count + 1, 0);
     for (std::size_t i = 0; i < count; ++i) {
-        const auto& scatter_only = list.thread_scatter_only[list.gather_thread[i]].items;
-        const auto& indices = list.thread_indices[list.gather_thread[i]].items;
-        const std::uint64_t gathered = list.gather_offsets[i + 1] - list.gather_offsets[i];
-        list.offsets[i + 1] += gathered;
-        for (std::uint64_t k = list.gather_start[i]; k < list.gather_start[i] + gathered; ++k)
-            if (scatter_only[k]) ++list.offsets[indices[k] + 1];
+        list.offsets[i + 1] += list.gather_offsets[i + 1] - list.gather_offsets[i];
+        const std::uint32_t* scatter_index =
+            list.thread_scatter_indices[list.gather_thread[i]].items.data() + list.scatter_start[i];
+        for (std::uint32_t s = 0; s < list.scatter_count[i]; ++s)
+            ++list.offsets[scatter_index[s] + 1];
     }
     for (std::size_t i = 0; i < count; ++i)
         list.offsets[i + 1] += list.offsets[i];
@@ -252,16 +243,16 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     // |r_ji| = |r_ij| bit for bit (the minimum image is odd), so a scatter pair takes the
     // distance its gather side measured.
     for (std::size_t i = 0; i < count; ++i) {
-        const auto& scatter_only = list.thread_scatter_only[list.gather_thread[i]].items;
-        const auto& indices = list.thread_indices[list.gather_thread[i]].items;
-        const auto& distances = list.thread_distances[list.gather_thread[i]].items;
-        const std::uint64_t gathered = list.gather_offsets[i + 1] - list.gather_offsets[i];
-        for (std::uint64_t k = list.gather_start[i]; k < list.gather_start[i] + gathered; ++k)
-            if (scatter_only[k]) {
-                const std::uint64_t slot = list.cursor[indices[k]]++;
-                list.indices[slot] = static_cast<std::uint32_t>(i);
-                list.distances[slot] = distances[k];
-            }
+        const std::size_t thread = list.gather_thread[i];
+        const std::uint32_t* scatter_index =
+            list.thread_scatter_indices[thread].items.data() + list.scatter_start[i];
+        const double* scatter_distance =
+            list.thread_scatter_distances[thread].items.data() + list.scatter_start[i];
+        for (std::uint32_t s = 0; s < list.scatter_count[i]; ++s) {
+            const std::uint64_t slot = list.cursor[scatter_index[s]]++;
+            list.indices[slot] = static_cast<std::uint32_t>(i);
+            list.distances[slot] = scatter_distance[s];
+        }
     }
 }
 

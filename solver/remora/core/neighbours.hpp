@@ -2,6 +2,7 @@
 // Neighbour search on a cell-linked list, for periodic and open boxes. Every query returns
 // exactly the brute-force answer: all particles within the search radius, one image each.
 #include "remora/core/box.hpp"
+#include "remora/core/pair_array.hpp"
 #include "remora/core/particles.hpp"
 
 #include <algorithm>
@@ -57,6 +58,14 @@ private:
     double gap_squared(double coordinate, int cell, const AxisRange& range, int axis) const;
     template <class VisitCell>
     void for_each_cell(double x, double y, double z, double radius, VisitCell&& visit) const;
+    // An index of a range into [0, cells): a range narrower than the axis lies within one
+    // period of it (a wider one is the whole axis), so one shift suffices. No modulo: its
+    // integer divisions, a few for every cell visited, were 2% of a drag run.
+    int wrap_cell(int index, int axis) const {
+        return index < 0               ? index + cells_[axis]
+               : index >= cells_[axis] ? index - cells_[axis]
+                                       : index;
+    }
 
     Box box_;
     std::array<double, 3> origin_{};
@@ -76,6 +85,7 @@ private:
 struct CandidateBlock {
     std::vector<std::uint32_t> index;
     std::vector<double> x, y, z;
+    std::vector<double> smoothing_length; // h_j, read by the list build beside each distance
     std::vector<double> distance_squared; // filled by distances_from()
     std::size_t count = 0;
 
@@ -96,7 +106,7 @@ void for_each_particle_with_candidates(const Particles& particles, const Box& bo
 
 // One thread's growing buffer, on a cache line of its own: neighbouring threads appending to
 // adjacent vectors would otherwise write the same line at every push_back.
-template <class T> struct alignas(64) ThreadBuffer { std::vector<T> items; };
+template <class T> struct alignas(64) ThreadBuffer { PairArray<T> items; };
 // One thread's counter, likewise.
 struct alignas(64) ThreadCount {
     std::size_t value = 0;
@@ -108,18 +118,19 @@ struct alignas(64) ThreadCount {
 // neighbours in index order, so runs are reproducible bit for bit whatever the thread count.
 struct NeighbourList {
     std::vector<std::uint64_t> offsets; // size() + 1 entries
-    std::vector<std::uint32_t> indices;
-    std::vector<double> distances; // |r_ij| of each pair, minimum image
+    PairArray<std::uint32_t> indices;
+    PairArray<double> distances; // |r_ij| of each pair, minimum image
 
     // Work space of the build, kept so that rebuilding allocates nothing once sized: each
-    // thread's gather pairs, flagged when i lies outside 2 h_j, and where each particle's are.
-    std::vector<ThreadBuffer<std::uint32_t>> thread_indices;
-    std::vector<ThreadBuffer<double>> thread_distances;
-    std::vector<ThreadBuffer<char>> thread_scatter_only;
-    std::vector<ThreadCount> thread_used; // entries of the above written by this build
+    // thread's gather pairs, and apart those of them where i lies outside 2 reach h_j, and
+    // where each particle's are.
+    std::vector<ThreadBuffer<std::uint32_t>> thread_indices, thread_scatter_indices;
+    std::vector<ThreadBuffer<double>> thread_distances, thread_scatter_distances;
+    std::vector<ThreadCount> thread_used, thread_scatter_used; // entries written by this build
     std::vector<std::uint32_t> gather_thread;
-    std::vector<std::uint64_t> gather_start;
+    std::vector<std::uint64_t> gather_start, scatter_start;
     std::vector<std::uint64_t> gather_offsets;
+    std::vector<std::uint32_t> scatter_count;
     std::vector<std::uint64_t> cursor;
 
     std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
@@ -130,25 +141,6 @@ struct NeighbourList {
 // built from the same particles.
 void build_neighbour_list(const Particles& particles, const Box& box, const CellGrid& grid,
                           NeighbourList& list, double reach = 1.0);
-
-// out[k] = |x_i - x_j| (minimum image) for j = neighbour[k], k < count: Box::separation's
-// arithmetic, bit for bit, without its branches.
-inline void distances_from_particle(const double* __restrict x, const double* __restrict y,
-                                    const double* __restrict z, std::size_t i,
-                                    const std::uint32_t* __restrict neighbour, std::size_t count,
-                                    const Box& box, double* __restrict out) {
-    const double xi = x[i], yi = y[i], zi = z[i];
-    const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
-    const std::array<double, 3> half = box.image_thresholds();
-    const double hx = half[0], hy = half[1], hz = half[2];
-    for (std::size_t k = 0; k < count; ++k) {
-        const std::uint32_t j = neighbour[k];
-        const double dx = minimum_image(xi - x[j], lx, hx);
-        const double dy = minimum_image(yi - y[j], ly, hy);
-        const double dz = minimum_image(zi - z[j], lz, hz);
-        out[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
-    }
-}
 
 // Drops the pairs whose two particles differ in phase (the collisionless-clump control), in
 // place and keeping the order.
@@ -180,17 +172,14 @@ inline double CellGrid::gap_squared(double coordinate, int cell, const AxisRange
 template <class VisitCell>
 void CellGrid::for_each_cell(double x, double y, double z, double radius, VisitCell&& visit) const {
     const AxisRange rx = range(x, radius, 0), ry = range(y, radius, 1), rz = range(z, radius, 2);
-    auto wrap = [&](int index, int axis) {
-        return box_.periodic ? (index % cells_[axis] + cells_[axis]) % cells_[axis] : index;
-    };
     for (int cx = rx.first; cx <= rx.last; ++cx) {
-        const std::size_t plane = static_cast<std::size_t>(wrap(cx, 0)) * cells_[1];
+        const std::size_t plane = static_cast<std::size_t>(wrap_cell(cx, 0)) * cells_[1];
         const double gap_x = gap_squared(x, cx, rx, 0);
         for (int cy = ry.first; cy <= ry.last; ++cy) {
-            const std::size_t row = (plane + wrap(cy, 1)) * cells_[2];
+            const std::size_t row = (plane + wrap_cell(cy, 1)) * cells_[2];
             const double gap_xy = gap_x + gap_squared(y, cy, ry, 1);
             for (int cz = rz.first; cz <= rz.last; ++cz)
-                visit(row + wrap(cz, 2), gap_xy + gap_squared(z, cz, rz, 2));
+                visit(row + wrap_cell(cz, 2), gap_xy + gap_squared(z, cz, rz, 2));
         }
     }
 }
@@ -229,20 +218,18 @@ void CellGrid::for_each_cell_near_cell(std::size_t cell, double radius, VisitCel
         const double gap = std::max(0, std::abs(other - index[axis]) - 1) * cell_size_[axis];
         return gap * gap;
     };
-    auto wrap = [&](int i, int axis) {
-        return box_.periodic ? (i % cells_[axis] + cells_[axis]) % cells_[axis] : i;
-    };
     const double radius_squared = radius * radius;
     for (int cx = ranges[0].first; cx <= ranges[0].last; ++cx) {
         const double gap_x = gap_squared_along(cx, 0);
         if (gap_x >= radius_squared) continue;
-        const std::size_t plane = static_cast<std::size_t>(wrap(cx, 0)) * cells_[1];
+        const std::size_t plane = static_cast<std::size_t>(wrap_cell(cx, 0)) * cells_[1];
         for (int cy = ranges[1].first; cy <= ranges[1].last; ++cy) {
             const double gap_xy = gap_x + gap_squared_along(cy, 1);
             if (gap_xy >= radius_squared) continue;
-            const std::size_t row = (plane + wrap(cy, 1)) * cells_[2];
+            const std::size_t row = (plane + wrap_cell(cy, 1)) * cells_[2];
             for (int cz = ranges[2].first; cz <= ranges[2].last; ++cz)
-                if (gap_xy + gap_squared_along(cz, 2) < radius_squared) visit(row + wrap(cz, 2));
+                if (gap_xy + gap_squared_along(cz, 2) < radius_squared)
+                    visit(row + wrap_cell(cz, 2));
         }
     }
 }

@@ -109,12 +109,16 @@ void VerletList::select_interacting(const Particles& particles, const ActiveSet&
     const std::uint32_t* __restrict index = pairs_.indices.data();
     const std::size_t count = particles.size();
     const auto threads = static_cast<std::size_t>(omp_get_max_threads());
-    thread_indices_.resize(threads);
-    thread_distances_.resize(threads);
     interacting.offsets.resize(count + 1);
     interacting.offsets[0] = 0;
-    // One pass: each thread keeps the pairs of a contiguous range of particles, so that the
-    // ranges concatenate in particle order whatever the thread count.
+    // Room for every listed pair (uninitialised: no pass over it); each thread keeps the pairs
+    // of a contiguous range of particles, written from where the range's listed pairs start,
+    // so that the ranges cannot overlap, then moved down to follow one another in particle
+    // order whatever the thread count. One thread moves nothing.
+    interacting.indices.resize(pairs_.indices.size());
+    interacting.distances.resize(pairs_.indices.size());
+    std::uint32_t* __restrict out_index = interacting.indices.data();
+    double* __restrict out_distance = interacting.distances.data();
     std::vector<std::size_t>& first = range_start_;
     std::vector<std::uint64_t>& kept_count = range_kept_;
     first.assign(threads, count);
@@ -125,16 +129,8 @@ void VerletList::select_interacting(const Particles& particles, const ActiveSet&
         const auto team = static_cast<std::size_t>(omp_get_num_threads());
         const std::size_t begin = count * thread / team, end = count * (thread + 1) / team;
         first[thread] = begin;
-        // Sized for every candidate of the range, so that the loop below writes each pair
-        // and advances past the kept ones without a branch.
-        const std::uint64_t bound = pairs_.offsets[end] - pairs_.offsets[begin];
-        auto& kept_indices = thread_indices_[thread].items;
-        auto& kept_distances = thread_distances_[thread].items;
-        if (kept_indices.size() < bound) kept_indices.resize(bound + bound / 8);
-        if (kept_distances.size() < bound) kept_distances.resize(bound + bound / 8);
-        std::uint32_t* __restrict out_index = kept_indices.data();
-        double* __restrict out_distance = kept_distances.data();
-        std::uint64_t kept = 0;
+        // Each pair is written and only the kept ones advanced past, without a branch.
+        std::uint64_t kept = pairs_.offsets[begin];
         for (std::size_t i = begin; i < end; ++i) {
             const std::uint64_t before = kept;
             if (!active.contains(i)) {
@@ -148,21 +144,19 @@ void VerletList::select_interacting(const Particles& particles, const ActiveSet&
             }
             interacting.offsets[i + 1] = kept - before;
         }
-        kept_count[thread] = kept;
+        kept_count[thread] = kept - pairs_.offsets[begin];
     }
     for (std::size_t i = 0; i < count; ++i)
         interacting.offsets[i + 1] += interacting.offsets[i];
+    for (std::size_t thread = 1; thread < threads; ++thread) {
+        if (first[thread] >= count) continue;
+        const std::uint64_t from = pairs_.offsets[first[thread]];
+        const std::uint64_t to = interacting.offsets[first[thread]];
+        std::copy_n(out_index + from, kept_count[thread], out_index + to);
+        std::copy_n(out_distance + from, kept_count[thread], out_distance + to);
+    }
     interacting.indices.resize(interacting.offsets[count]);
     interacting.distances.resize(interacting.offsets[count]);
-#pragma omp parallel for schedule(static, 1)
-    for (std::size_t thread = 0; thread < threads; ++thread) {
-        if (first[thread] >= count) continue;
-        const std::uint64_t at = interacting.offsets[first[thread]];
-        std::copy_n(thread_indices_[thread].items.begin(), kept_count[thread],
-                    interacting.indices.begin() + static_cast<std::ptrdiff_t>(at));
-        std::copy_n(thread_distances_[thread].items.begin(), kept_count[thread],
-                    interacting.distances.begin() + static_cast<std::ptrdiff_t>(at));
-    }
 }
 
 } // namespace remora

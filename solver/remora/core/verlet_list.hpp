@@ -57,11 +57,7 @@ private:
     NeighbourList pairs_;
     std::vector<double> x0_, y0_, z0_; // positions at the build
     std::vector<double> reach_;        // R_i
-    // Each thread's share of the interacting pairs, kept so that selecting allocates nothing
-    // once sized.
-    std::vector<ThreadBuffer<std::uint32_t>> thread_indices_;
-    std::vector<ThreadBuffer<double>> thread_distances_;
-    std::vector<std::size_t> range_start_;  // each thread's first particle
+    std::vector<std::size_t> range_start_;  // each thread's first particle in a selection
     std::vector<std::uint64_t> range_kept_; // and how many pairs it kept
     std::vector<double> deviation_;         // |displacement_i - mean of its group|, per covers()
     std::vector<Group> groups_;

@@ -1,5 +1,7 @@
 #include "remora/sph/rank_selection.hpp"
 
+#include "remora/core/simd.hpp"
+
 #include <algorithm>
 #include <vector>
 
@@ -33,9 +35,30 @@ std::optional<double> nth_smallest(std::span<const double> distances,
     const std::size_t size = distances.size();
     if (scratch.size() < size) scratch.resize(size + size / 2);
     double* __restrict band = scratch.data();
+    std::size_t below_low = 0, in_band = 0, counted = 0;
+#ifdef REMORA_AVX512
+    // Eight distances a step: the same counts, and the band in the same order.
+    const __m512d low_lanes = _mm512_set1_pd(low), high_lanes = _mm512_set1_pd(high);
+    for (std::size_t k = 0; k < size; k += 8) {
+        const auto valid = static_cast<__mmask8>((1u << (size - k < 8 ? size - k : 8)) - 1u);
+        const __m512d distance = _mm512_maskz_loadu_pd(valid, r + k);
+        const __mmask8 counts =
+            weights.empty()
+                ? valid
+                : _mm512_mask_cmp_pd_mask(valid, _mm512_maskz_loadu_pd(valid, weight + k),
+                                          _mm512_setzero_pd(), _CMP_GT_OQ);
+        const __mmask8 inside = _mm512_mask_cmp_pd_mask(
+            _mm512_mask_cmp_pd_mask(counts, distance, low_lanes, _CMP_GE_OQ), distance, high_lanes,
+            _CMP_LT_OQ);
+        compress_store(band + in_band, inside, distance);
+        in_band += static_cast<unsigned>(__builtin_popcount(inside));
+        below_low += static_cast<unsigned>(
+            __builtin_popcount(_mm512_mask_cmp_pd_mask(counts, distance, low_lanes, _CMP_LT_OQ)));
+        counted += static_cast<unsigned>(__builtin_popcount(counts));
+    }
+#else
     // One branch-free pass: each distance is written to the band and kept only when it lies in
     // [low, high), so that no branch depends on the data.
-    std::size_t below_low = 0, in_band = 0, counted = 0;
     for (std::size_t k = 0; k < size; ++k) {
         const std::size_t counts = weights.empty() || weight[k] > 0.0 ? 1 : 0;
         band[in_band] = r[k];
@@ -43,6 +66,7 @@ std::optional<double> nth_smallest(std::span<const double> distances,
         below_low += counts & (r[k] < low);
         counted += counts;
     }
+#endif
     if (counted < rank) return std::nullopt;
     if (!(below_low < rank && rank <= below_low + in_band))
         return select_among_all(distances, weights, rank, scratch);

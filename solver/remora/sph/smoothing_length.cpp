@@ -2,6 +2,7 @@
 
 #include "remora/core/health.hpp"
 #include "remora/core/kernel.hpp"
+#include "remora/core/neighbour_simd.hpp"
 #include "remora/sph/rank_selection.hpp"
 
 #include <algorithm>

@@ -1,0 +1,286 @@
+#pragma once
+// The neighbour search's three loops over scattered particles, each in a one-by-one form and,
+// where the build targets AVX-512, in eight lanes:
+// - the gather keeps the particles of a nearby cell that lie within the search radius of a
+//   cell's box;
+// - the list build keeps, of one particle's candidates, those within its support, with their
+//   distances, and apart those of them that lie outside the candidate's own support;
+// - the list's distance pass measures a particle's distances to its listed neighbours.
+// A loop that keeps its items one at a time is a chain of dependent stores, and GCC neither
+// gathers under this machine's tuning nor vectorises a square root that may set errno; the
+// lanes gather, compress and take eight roots at once. Both forms give the same items in the
+// same order with the same bits (tests/unit/test_neighbour_simd.cpp).
+#include "remora/core/box.hpp"
+#include "remora/core/simd.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+namespace remora {
+
+// The particles order[begin, end) of one cell, read at x[order[k]] and so on.
+struct CellParticles {
+    const std::uint32_t* order;
+    std::uint32_t begin, end;
+    const double *x, *y, *z, *smoothing_length;
+};
+
+// The box that candidates are kept near: per axis its centre, half side, the periodic length
+// and minimum_image's threshold (infinite in open space).
+struct NearBox {
+    double centre[3], half_size[3], length[3], threshold[3];
+    double radius_squared; // kept when the squared distance to the box is below it
+};
+
+struct GatheredCandidates {
+    std::uint32_t* index;
+    double *x, *y, *z, *smoothing_length;
+};
+
+// The distance from the box along one axis: minimum_image's arithmetic, then
+// max(|offset| - half side, 0).
+inline double gap_to_box(double coordinate, const NearBox& box, int axis) {
+    const double offset =
+        minimum_image(coordinate - box.centre[axis], box.length[axis], box.threshold[axis]);
+    return std::max(std::abs(offset) - box.half_size[axis], 0.0);
+}
+
+// Appends to out the cell's particles within the radius of the box; returns how many. out
+// has room for all of the cell's particles.
+inline std::size_t gather_near_box_one_by_one(const CellParticles& in, const NearBox& box,
+                                              const GatheredCandidates& out) {
+    std::size_t slot = 0;
+    for (std::uint32_t k = in.begin; k < in.end; ++k) {
+        const std::uint32_t j = in.order[k];
+        out.index[slot] = j;
+        out.x[slot] = in.x[j];
+        out.y[slot] = in.y[j];
+        out.z[slot] = in.z[j];
+        out.smoothing_length[slot] = in.smoothing_length[j];
+        const double gx = gap_to_box(in.x[j], box, 0), gy = gap_to_box(in.y[j], box, 1),
+                     gz = gap_to_box(in.z[j], box, 2);
+        slot += gx * gx + gy * gy + gz * gz < box.radius_squared ? 1 : 0;
+    }
+    return slot;
+}
+
+#ifdef REMORA_AVX512
+// minimum_image in eight lanes, with its bits: a masked subtraction leaves a lane as its
+// "- 0.0" does.
+inline __m512d minimum_image_avx512(__m512d d, __m512d length, __m512d threshold) {
+    d = _mm512_mask_sub_pd(d, _mm512_cmp_pd_mask(d, threshold, _CMP_GT_OQ), d, length);
+    const __m512d negative_threshold = _mm512_sub_pd(_mm512_setzero_pd(), threshold);
+    return _mm512_mask_add_pd(d, _mm512_cmp_pd_mask(d, negative_threshold, _CMP_LT_OQ), d, length);
+}
+
+// gap_to_box in eight lanes, with the same bits: max(0, v) returns v for v = -0 or NaN, as
+// std::max(v, 0) does.
+inline __m512d gap_to_box_avx512(__m512d coordinate, const NearBox& box, int axis) {
+    const __m512d offset =
+        minimum_image_avx512(_mm512_sub_pd(coordinate, _mm512_set1_pd(box.centre[axis])),
+                             _mm512_set1_pd(box.length[axis]), _mm512_set1_pd(box.threshold[axis]));
+    // The maskz form: the plain one leaves lanes undefined, which GCC warns of.
+    return _mm512_maskz_max_pd(
+        0xFF, _mm512_setzero_pd(),
+        _mm512_sub_pd(_mm512_abs_pd(offset), _mm512_set1_pd(box.half_size[axis])));
+}
+
+inline std::size_t gather_near_box_avx512(const CellParticles& in, const NearBox& box,
+                                          const GatheredCandidates& out) {
+    const __m512d radius_squared = _mm512_set1_pd(box.radius_squared);
+    const __m512d zero = _mm512_setzero_pd();
+    std::size_t slot = 0;
+    for (std::uint32_t k = in.begin; k < in.end; k += 8) {
+        const std::uint32_t lanes = in.end - k < 8 ? in.end - k : 8;
+        const auto valid = static_cast<__mmask8>((1u << lanes) - 1u);
+        const __m256i j = _mm256_maskz_loadu_epi32(valid, in.order + k);
+        const __m512d x = _mm512_mask_i32gather_pd(zero, valid, j, in.x, 8);
+        const __m512d y = _mm512_mask_i32gather_pd(zero, valid, j, in.y, 8);
+        const __m512d z = _mm512_mask_i32gather_pd(zero, valid, j, in.z, 8);
+        const __m512d gx = gap_to_box_avx512(x, box, 0), gy = gap_to_box_avx512(y, box, 1),
+                      gz = gap_to_box_avx512(z, box, 2);
+        const __m512d gap_squared = _mm512_add_pd(
+            _mm512_add_pd(_mm512_mul_pd(gx, gx), _mm512_mul_pd(gy, gy)), _mm512_mul_pd(gz, gz));
+        const auto keep = static_cast<__mmask8>(
+            valid & _mm512_cmp_pd_mask(gap_squared, radius_squared, _CMP_LT_OQ));
+        const __m512d h = _mm512_mask_i32gather_pd(zero, keep, j, in.smoothing_length, 8);
+        compress_store(out.index + slot, keep, j);
+        compress_store(out.x + slot, keep, x);
+        compress_store(out.y + slot, keep, y);
+        compress_store(out.z + slot, keep, z);
+        compress_store(out.smoothing_length + slot, keep, h);
+        slot += static_cast<unsigned>(__builtin_popcount(keep));
+    }
+    return slot;
+}
+
+#endif
+
+// The gather's filter: the AVX-512 form where the build targets it, else the loop.
+inline std::size_t gather_near_box(const CellParticles& in, const NearBox& box,
+                                   const GatheredCandidates& out) {
+#ifdef REMORA_AVX512
+    return gather_near_box_avx512(in, box, out);
+#else
+    return gather_near_box_one_by_one(in, box, out);
+#endif
+}
+
+struct CandidateColumns {
+    const std::uint32_t* index;
+    const double* distance_squared;
+    const double* smoothing_length; // h_j
+    std::size_t count;
+};
+
+struct KeptPairs {
+    std::uint32_t* index;
+    double* distance; // |r|: the same bits as distances_from_particle gives, since the
+                      // candidates' squares are Box::separation's
+    // The kept pairs that lie outside the candidate's own support, r^2 >= (4 reach^2) h_j^2,
+    // again: i is only a scatter neighbour of those j, and the union adds it to their lists.
+    std::uint32_t* scatter_index;
+    double* scatter_distance;
+};
+
+struct KeptCounts {
+    std::size_t kept = 0, scatter = 0;
+};
+
+// Keeps candidate k when r_k^2 < support_squared and it is not self. The scatter threshold is
+// (four_reach_squared h_j) h_j, the grouping of the products the build has always used. out
+// has room for every candidate in both streams.
+inline KeptCounts keep_candidates_one_by_one(const CandidateColumns& in, std::uint32_t self,
+                                             double support_squared, double four_reach_squared,
+                                             const KeptPairs& out) {
+    KeptCounts counts;
+    for (std::size_t k = 0; k < in.count; ++k) {
+        const std::uint32_t j = in.index[k];
+        const double r_squared = in.distance_squared[k];
+        const double h = in.smoothing_length[k];
+        // Every candidate is written and only the kept ones are advanced past: no branch.
+        const std::size_t kept = (r_squared < support_squared) & (j != self);
+        out.index[counts.kept] = j;
+        out.distance[counts.kept] = r_squared;
+        out.scatter_index[counts.scatter] = j;
+        out.scatter_distance[counts.scatter] = r_squared;
+        counts.kept += kept;
+        counts.scatter += kept & (r_squared >= four_reach_squared * h * h);
+    }
+    // The square roots of the kept pairs only.
+    for (std::size_t k = 0; k < counts.kept; ++k)
+        out.distance[k] = std::sqrt(out.distance[k]);
+    for (std::size_t k = 0; k < counts.scatter; ++k)
+        out.scatter_distance[k] = std::sqrt(out.scatter_distance[k]);
+    return counts;
+}
+
+#ifdef REMORA_AVX512
+inline KeptCounts keep_candidates_avx512(const CandidateColumns& in, std::uint32_t self,
+                                         double support_squared, double four_reach_squared,
+                                         const KeptPairs& out) {
+    const __m512d support = _mm512_set1_pd(support_squared);
+    const __m512d factor = _mm512_set1_pd(four_reach_squared);
+    const __m256i self_index = _mm256_set1_epi32(static_cast<int>(self));
+    KeptCounts counts;
+    for (std::size_t k = 0; k < in.count; k += 8) {
+        // The last block's lanes beyond the count are neither read nor kept.
+        const std::size_t lanes = in.count - k < 8 ? in.count - k : 8;
+        const auto valid = static_cast<__mmask8>((1u << lanes) - 1u);
+        const __m512d r_squared = _mm512_maskz_loadu_pd(valid, in.distance_squared + k);
+        const __m512d h = _mm512_maskz_loadu_pd(valid, in.smoothing_length + k);
+        const __m256i j = _mm256_maskz_loadu_epi32(valid, in.index + k);
+        const auto keep =
+            static_cast<__mmask8>(valid & _mm512_cmp_pd_mask(r_squared, support, _CMP_LT_OQ) &
+                                  _mm256_cmpneq_epi32_mask(j, self_index));
+        const __mmask8 scatter = _mm512_mask_cmp_pd_mask(
+            keep, r_squared, _mm512_mul_pd(_mm512_mul_pd(factor, h), h), _CMP_GE_OQ);
+        // Eight square roots in one instruction cost less than the kept ones one by one (the
+        // maskz form, whose other lanes are zero rather than undefined, as GCC warns).
+        const __m512d distance = _mm512_maskz_sqrt_pd(keep, r_squared);
+        compress_store(out.distance + counts.kept, keep, distance);
+        compress_store(out.index + counts.kept, keep, j);
+        compress_store(out.scatter_distance + counts.scatter, scatter, distance);
+        compress_store(out.scatter_index + counts.scatter, scatter, j);
+        counts.kept += static_cast<unsigned>(__builtin_popcount(keep));
+        counts.scatter += static_cast<unsigned>(__builtin_popcount(scatter));
+    }
+    return counts;
+}
+#endif
+
+// The build's filter: the AVX-512 form where the build targets it, else the loop.
+inline KeptCounts keep_candidates(const CandidateColumns& in, std::uint32_t self,
+                                  double support_squared, double four_reach_squared,
+                                  const KeptPairs& out) {
+#ifdef REMORA_AVX512
+    return keep_candidates_avx512(in, self, support_squared, four_reach_squared, out);
+#else
+    return keep_candidates_one_by_one(in, self, support_squared, four_reach_squared, out);
+#endif
+}
+
+// out[k] = |x_i - x_j| (minimum image) for j = neighbour[k], k < count: Box::separation's
+// arithmetic, bit for bit, without its branches.
+inline void distances_from_particle_one_by_one(const double* __restrict x,
+                                               const double* __restrict y,
+                                               const double* __restrict z, std::size_t i,
+                                               const std::uint32_t* __restrict neighbour,
+                                               std::size_t count, const Box& box,
+                                               double* __restrict out) {
+    const double xi = x[i], yi = y[i], zi = z[i];
+    const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
+    const std::array<double, 3> half = box.image_thresholds();
+    const double hx = half[0], hy = half[1], hz = half[2];
+    for (std::size_t k = 0; k < count; ++k) {
+        const std::uint32_t j = neighbour[k];
+        const double dx = minimum_image(xi - x[j], lx, hx);
+        const double dy = minimum_image(yi - y[j], ly, hy);
+        const double dz = minimum_image(zi - z[j], lz, hz);
+        out[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
+}
+
+#ifdef REMORA_AVX512
+inline void distances_from_particle_avx512(const double* x, const double* y, const double* z,
+                                           std::size_t i, const std::uint32_t* neighbour,
+                                           std::size_t count, const Box& box, double* out) {
+    const std::array<double, 3> half = box.image_thresholds();
+    const __m512d xi = _mm512_set1_pd(x[i]), yi = _mm512_set1_pd(y[i]), zi = _mm512_set1_pd(z[i]);
+    const __m512d lx = _mm512_set1_pd(box.size[0]), ly = _mm512_set1_pd(box.size[1]),
+                  lz = _mm512_set1_pd(box.size[2]);
+    const __m512d hx = _mm512_set1_pd(half[0]), hy = _mm512_set1_pd(half[1]),
+                  hz = _mm512_set1_pd(half[2]);
+    const __m512d zero = _mm512_setzero_pd();
+    for (std::size_t k = 0; k < count; k += 8) {
+        const std::size_t lanes = count - k < 8 ? count - k : 8;
+        const auto valid = static_cast<__mmask8>((1u << lanes) - 1u);
+        const __m256i j = _mm256_maskz_loadu_epi32(valid, neighbour + k);
+        const __m512d dx = minimum_image_avx512(
+            _mm512_sub_pd(xi, _mm512_mask_i32gather_pd(zero, valid, j, x, 8)), lx, hx);
+        const __m512d dy = minimum_image_avx512(
+            _mm512_sub_pd(yi, _mm512_mask_i32gather_pd(zero, valid, j, y, 8)), ly, hy);
+        const __m512d dz = minimum_image_avx512(
+            _mm512_sub_pd(zi, _mm512_mask_i32gather_pd(zero, valid, j, z, 8)), lz, hz);
+        const __m512d r_squared = _mm512_add_pd(
+            _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+        _mm512_mask_storeu_pd(out + k, valid, _mm512_maskz_sqrt_pd(valid, r_squared));
+    }
+}
+#endif
+
+// The list's distance pass: the AVX-512 form where the build targets it, else the loop.
+inline void distances_from_particle(const double* x, const double* y, const double* z,
+                                    std::size_t i, const std::uint32_t* neighbour,
+                                    std::size_t count, const Box& box, double* out) {
+#ifdef REMORA_AVX512
+    distances_from_particle_avx512(x, y, z, i, neighbour, count, box, out);
+#else
+    distances_from_particle_one_by_one(x, y, z, i, neighbour, count, box, out);
+#endif
+}
+
+} // namespace remora

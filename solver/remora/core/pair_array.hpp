@@ -1,0 +1,51 @@
+#pragma once
+// The neighbour lists' arrays: one entry per pair, a hundred a particle, rewritten at every
+// step. Their allocator
+// - leaves the elements that resize() adds uninitialised: each is written before it is read,
+//   so that the selection can size its output for every listed pair without a pass over it;
+// - asks for 2 MiB pages for arrays of megabytes: 4 KiB pages cost a fault each at the first
+//   touch and a TLB entry each after, 7% of a drag run (results/bench.md).
+#include <cstddef>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <utility>
+#include <vector>
+
+#include <sys/mman.h>
+
+namespace remora {
+
+template <class T> struct UninitialisedAllocator : std::allocator<T> {
+    template <class U> struct rebind { using other = UninitialisedAllocator<U>; };
+    UninitialisedAllocator() = default;
+    template <class U> UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
+    static constexpr std::size_t huge_page = std::size_t{2} << 20;
+    T* allocate(std::size_t n) {
+        const std::size_t bytes = n * sizeof(T);
+        if (bytes < 2 * huge_page) return std::allocator<T>::allocate(n);
+        const std::size_t rounded = (bytes + huge_page - 1) / huge_page * huge_page;
+        void* memory = std::aligned_alloc(huge_page, rounded);
+        if (!memory) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+        madvise(memory, rounded, MADV_HUGEPAGE); // advice only: no huge pages, no harm
+#endif
+        return static_cast<T*>(memory);
+    }
+    void deallocate(T* p, std::size_t n) noexcept {
+        if (n * sizeof(T) < 2 * huge_page)
+            std::allocator<T>::deallocate(p, n);
+        else
+            std::free(p);
+    }
+    template <class U> void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args> void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
+// A pair array: one entry per listed pair.
+template <class T> using PairArray = std::vector<T, UninitialisedAllocator<T>>;
+
+} // namespace remora
