@@ -52,6 +52,9 @@ NumericalError::NumericalError(std::uint64_t particle_id_, long step_, const std
 
 namespace {
 
+// Below this many particles a scan stays on one thread: starting the others costs more.
+constexpr std::size_t parallel_scan_size = 20000;
+
 // index_of(n) for n < count: the particles to check.
 template <class IndexOf>
 void check_indices(const Particles& particles, long step, std::size_t count, IndexOf index_of) {
@@ -61,9 +64,11 @@ void check_indices(const Particles& particles, long step, std::size_t count, Ind
         const std::string_view name = field_name(field);
         const bool must_be_positive = field == Field::density || field == Field::smoothing_length;
         const bool must_not_be_negative = field == Field::internal_energy;
-        // A branch-free scan first (v - v is 0 exactly when v is finite); the loop that names
-        // the particle runs only when it finds something.
-        bool any_bad = false;
+        // A branch-free scan first (v - v is 0 exactly when v is finite), on every thread for
+        // a large set (a serial scan was 3% of a two-thread step, the other thread idle); the
+        // loop that names the particle runs only when it finds something.
+        int any_bad = 0;
+#pragma omp parallel for reduction(| : any_bad) if (count > parallel_scan_size)
         for (std::size_t n = 0; n < count; ++n) {
             const double value = values[index_of(n)];
             any_bad |= (value - value != 0.0) | (must_be_positive & (value <= 0.0)) |
