@@ -119,11 +119,12 @@ TEST_P(NeighbourSimd, KeepCandidatesKeepsWhatTheLoopKeeps) {
                         scatter_distance.data()};
             }
         } expected(count), actual(count);
-        const double reach_factor = 4.0 * 1.2 * 1.2;
+        // A typical h in the middle of the candidates' (0.01-0.2), so that both sides of the
+        // max in ListReach::of are taken.
+        const ListReach reach{0.2, 0.1};
         const KeptCounts counts_expected =
-            keep_candidates_one_by_one(candidates, self, 0.04, reach_factor, expected.out());
-        const KeptCounts counts =
-            keep_candidates(candidates, self, 0.04, reach_factor, actual.out());
+            keep_candidates_one_by_one(candidates, self, 0.04, reach, expected.out());
+        const KeptCounts counts = keep_candidates(candidates, self, 0.04, reach, actual.out());
         ASSERT_EQ(counts.kept, counts_expected.kept) << count << " candidates";
         ASSERT_EQ(counts.scatter, counts_expected.scatter) << count << " candidates";
         for (std::size_t k = 0; k < counts.kept; ++k) {

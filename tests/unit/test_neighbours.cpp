@@ -196,9 +196,12 @@ void measure_list_distances(const Particles& particles, const Box& box, VerletLi
         }
 }
 
-// A clump of its own phase, with smoothing lengths below the medium's, moving as a whole by
-// three times what its own skin allows, keeps the list: the bound measures each group against
-// its own mean motion (verlet_list.cpp). Measured as one group, the same move is refused.
+// A clump of its own phase, with smoothing lengths below the medium's, moving as a whole keeps
+// the list: the bound measures each group against its own mean motion (verlet_list.cpp).
+// Measured as one group, the same move is refused. The move, 0.02, is within the medium's
+// skin, 0.3 max(0.05, mean h 0.046) on each side, and beyond what one group allows: the
+// clump's deviation from the common mean, 0.9 of the move, counts twice, 0.036 against the
+// clump's skin of 2 x 0.3 x 0.046 = 0.028 (ListReach: a skin in the typical h).
 TEST(VerletReuse, ClumpMovingAsAWholeKeepsItsList) {
     const Box box{{1.0, 0.8, 1.0}, true};
     Particles particles = random_particles(2000, 0.05, 0.0, 37);
@@ -219,7 +222,7 @@ TEST(VerletReuse, ClumpMovingAsAWholeKeepsItsList) {
     VerletList verlet;
     verlet.build(particles, box, grid, skin);
     for (std::size_t i = particles.size() - clump; i < particles.size(); ++i)
-        particles[Field::position_x][i] += 3.0 * skin * h_clump;
+        particles[Field::position_x][i] += 0.02;
     measure_list_distances(particles, box, verlet);
     ASSERT_TRUE(verlet.covers(particles, box));
     expect_brute_force_pairs(particles, box, verlet);

@@ -11,6 +11,7 @@
 // lanes gather, compress and take eight roots at once. Both forms give the same items in the
 // same order with the same bits (tests/unit/test_neighbour_simd.cpp).
 #include "remora/core/box.hpp"
+#include "remora/core/list_reach.hpp"
 #include "remora/core/simd.hpp"
 
 #include <algorithm>
@@ -150,11 +151,10 @@ struct KeptCounts {
     std::size_t kept = 0, scatter = 0;
 };
 
-// Keeps candidate k when r_k^2 < support_squared and it is not self. The scatter threshold is
-// (four_reach_squared h_j) h_j, the grouping of the products the build has always used. out
-// has room for every candidate in both streams.
+// Keeps candidate k when r_k^2 < support_squared and it is not self, and apart those with
+// r_k >= R_k (ListReach). out has room for every candidate in both streams.
 inline KeptCounts keep_candidates_one_by_one(const CandidateColumns& in, std::uint32_t self,
-                                             double support_squared, double four_reach_squared,
+                                             double support_squared, const ListReach& reach,
                                              const KeptPairs& out) {
     KeptCounts counts;
     for (std::size_t k = 0; k < in.count; ++k) {
@@ -168,7 +168,8 @@ inline KeptCounts keep_candidates_one_by_one(const CandidateColumns& in, std::ui
         out.scatter_index[counts.scatter] = j;
         out.scatter_distance[counts.scatter] = r_squared;
         counts.kept += kept;
-        counts.scatter += kept & (r_squared >= four_reach_squared * h * h);
+        const double candidate_reach = reach.of(h);
+        counts.scatter += kept & (r_squared >= candidate_reach * candidate_reach);
     }
     // The square roots of the kept pairs only.
     for (std::size_t k = 0; k < counts.kept; ++k)
@@ -180,10 +181,11 @@ inline KeptCounts keep_candidates_one_by_one(const CandidateColumns& in, std::ui
 
 #ifdef REMORA_AVX512
 inline KeptCounts keep_candidates_avx512(const CandidateColumns& in, std::uint32_t self,
-                                         double support_squared, double four_reach_squared,
+                                         double support_squared, const ListReach& reach,
                                          const KeptPairs& out) {
     const __m512d support = _mm512_set1_pd(support_squared);
-    const __m512d factor = _mm512_set1_pd(four_reach_squared);
+    const __m512d two = _mm512_set1_pd(2.0), skin = _mm512_set1_pd(2.0 * reach.skin),
+                  typical_h = _mm512_set1_pd(reach.typical_h);
     const __m256i self_index = _mm256_set1_epi32(static_cast<int>(self));
     KeptCounts counts;
     for (std::size_t k = 0; k < in.count; k += 8) {
@@ -196,8 +198,12 @@ inline KeptCounts keep_candidates_avx512(const CandidateColumns& in, std::uint32
         const auto keep =
             static_cast<__mmask8>(valid & _mm512_cmp_pd_mask(r_squared, support, _CMP_LT_OQ) &
                                   _mm256_cmpneq_epi32_mask(j, self_index));
+        // ListReach::of in lanes: max(typical, h) returns h unless typical > h, as
+        // std::max(h, typical) does (NaN too).
+        const __m512d candidate_reach = _mm512_add_pd(
+            _mm512_mul_pd(two, h), _mm512_mul_pd(skin, _mm512_maskz_max_pd(0xFF, typical_h, h)));
         const __mmask8 scatter = _mm512_mask_cmp_pd_mask(
-            keep, r_squared, _mm512_mul_pd(_mm512_mul_pd(factor, h), h), _CMP_GE_OQ);
+            keep, r_squared, _mm512_mul_pd(candidate_reach, candidate_reach), _CMP_GE_OQ);
         // Eight square roots in one instruction cost less than the kept ones one by one (the
         // maskz form, whose other lanes are zero rather than undefined, as GCC warns).
         const __m512d distance = _mm512_maskz_sqrt_pd(keep, r_squared);
@@ -214,12 +220,12 @@ inline KeptCounts keep_candidates_avx512(const CandidateColumns& in, std::uint32
 
 // The build's filter: the AVX-512 form where the build targets it, else the loop.
 inline KeptCounts keep_candidates(const CandidateColumns& in, std::uint32_t self,
-                                  double support_squared, double four_reach_squared,
+                                  double support_squared, const ListReach& reach,
                                   const KeptPairs& out) {
 #ifdef REMORA_AVX512
-    return keep_candidates_avx512(in, self, support_squared, four_reach_squared, out);
+    return keep_candidates_avx512(in, self, support_squared, reach, out);
 #else
-    return keep_candidates_one_by_one(in, self, support_squared, four_reach_squared, out);
+    return keep_candidates_one_by_one(in, self, support_squared, reach, out);
 #endif
 }
 

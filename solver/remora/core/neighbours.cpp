@@ -140,7 +140,7 @@ void CandidateBlock::distances_from(const Box& box, double xi, double yi, double
 }
 
 void build_neighbour_list(const Particles& particles, const Box& box, const CellGrid& grid,
-                          NeighbourList& list, double reach) {
+                          NeighbourList& list, const ListReach& reach) {
     const double* __restrict h = particles.data(Field::smoothing_length);
     const auto& order = grid.order();
     const std::size_t count = particles.size();
@@ -168,17 +168,14 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     list.scatter_count.resize(count);
     list.gather_offsets.assign(count + 1, 0);
 
-    // Gather pairs, r < 2 reach h_i, and apart those with r >= 2 reach h_j too (i is then
-    // only a scatter neighbour of j), into per-thread buffers in one pass.
+    // Gather pairs, r < R_i, and apart those with r >= R_j too (i is then only a scatter
+    // neighbour of j), into per-thread buffers in one pass. R rises with h.
     auto radius_of_cell = [&](std::size_t cell) {
         double largest = 0.0;
         for (std::uint32_t k = grid.cell_begin(cell); k < grid.cell_end(cell); ++k)
             largest = std::max(largest, h[order[k]]);
-        return 2.0 * reach * largest;
+        return reach.of(largest);
     };
-    // (4 reach reach) h h, as the products were grouped before this constant was taken out of
-    // the pair loop: the same bits decide which pairs are kept.
-    const double four_reach_squared = 4.0 * reach * reach;
     for_each_particle_with_candidates(
         particles, box, grid, radius_of_cell, [&](std::uint32_t i, const CandidateBlock& block) {
             const auto thread = static_cast<std::size_t>(omp_get_thread_num());
@@ -200,7 +197,7 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
             const KeptCounts kept = keep_candidates(
                 {block.index.data(), block.distance_squared.data(), block.smoothing_length.data(),
                  candidates},
-                i, four_reach_squared * h[i] * h[i], four_reach_squared,
+                i, reach.of(h[i]) * reach.of(h[i]), reach,
                 {indices.data() + used, distances.data() + used,
                  scatter_indices.data() + scatter_used, scatter_distances.data() + scatter_used});
             list.gather_thread[i] = static_cast<std::uint32_t>(thread);

@@ -2,6 +2,7 @@
 // Neighbour search on a cell-linked list, for periodic and open boxes. Every query returns
 // exactly the brute-force answer: all particles within the search radius, one image each.
 #include "remora/core/box.hpp"
+#include "remora/core/list_reach.hpp"
 #include "remora/core/pair_array.hpp"
 #include "remora/core/particles.hpp"
 
@@ -112,8 +113,8 @@ struct alignas(64) ThreadCount {
     std::size_t value = 0;
 };
 
-// Pairs within 2 reach max(h_i, h_j) (reach = 1: the interacting pairs): the union of gather and
-// scatter neighbourhoods, which contains the support of every symmetrisation. Self-pairs are
+// Pairs within max(R_i, R_j) (R = 2h: the interacting pairs; ListReach below): the union of gather
+// and scatter neighbourhoods, which contains the support of every symmetrisation. Self-pairs are
 // excluded. Each particle's gather neighbours come first in cell order, then its scatter-only
 // neighbours in index order, so runs are reproducible bit for bit whatever the thread count.
 struct NeighbourList {
@@ -122,7 +123,7 @@ struct NeighbourList {
     PairArray<double> distances; // |r_ij| of each pair, minimum image
 
     // Work space of the build, kept so that rebuilding allocates nothing once sized: each
-    // thread's gather pairs, and apart those of them where i lies outside 2 reach h_j, and
+    // thread's gather pairs, and apart those of them where i lies outside R_j, and
     // where each particle's are.
     std::vector<ThreadBuffer<std::uint32_t>> thread_indices, thread_scatter_indices;
     std::vector<ThreadBuffer<double>> thread_distances, thread_scatter_distances;
@@ -137,10 +138,10 @@ struct NeighbourList {
     std::size_t count(std::size_t i) const { return offsets[i + 1] - offsets[i]; }
 };
 
-// Builds the list from the current positions and smoothing lengths; the grid must have been
-// built from the same particles.
+// Builds the list of the pairs within max(R_i, R_j) from the current positions and smoothing
+// lengths; the grid must have been built from the same particles.
 void build_neighbour_list(const Particles& particles, const Box& box, const CellGrid& grid,
-                          NeighbourList& list, double reach = 1.0);
+                          NeighbourList& list, const ListReach& reach = {});
 
 // Drops the pairs whose two particles differ in phase (the collisionless-clump control), in
 // place and keeping the order.

@@ -22,16 +22,19 @@ namespace remora {
 
 void VerletList::build(const Particles& particles, const Box& box, const CellGrid& grid,
                        double skin) {
-    const double reach = 1.0 + skin;
-    build_neighbour_list(particles, box, grid, pairs_, reach);
     const std::size_t count = particles.size();
+    const double* h = particles.data(Field::smoothing_length);
+    double total_h = 0.0;
+    for (std::size_t i = 0; i < count; ++i)
+        total_h += h[i];
+    const ListReach reach{skin, count > 0 ? total_h / static_cast<double>(count) : 0.0};
+    build_neighbour_list(particles, box, grid, pairs_, reach);
     x0_.assign(particles[Field::position_x].begin(), particles[Field::position_x].end());
     y0_.assign(particles[Field::position_y].begin(), particles[Field::position_y].end());
     z0_.assign(particles[Field::position_z].begin(), particles[Field::position_z].end());
     reach_.resize(count);
-    const double* h = particles.data(Field::smoothing_length);
     for (std::size_t i = 0; i < count; ++i)
-        reach_[i] = 2.0 * reach * h[i];
+        reach_[i] = reach.of(h[i]);
     deviation_.resize(count);
     built_ = true;
     ++builds_;

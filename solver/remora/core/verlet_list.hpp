@@ -1,6 +1,7 @@
 #pragma once
 // A neighbour list kept over several steps (a Verlet list with a skin). At its build it holds
-// every pair within max(R_i, R_j), R_i = 2 (1 + skin) h_i, so that the smoothing-length solve
+// every pair within max(R_i, R_j), R_i = 2 h_i + 2 skin max(h_i, mean h) (ListReach), so that
+// the smoothing-length solve
 // and the pair sums of later steps need no cell search while particles have moved, and
 // smoothing lengths have grown, by less than the skin allows. covers() checks that, with the
 // bound proved in verlet_list.cpp.

@@ -61,9 +61,9 @@ struct SphConfig {
     double h_min = 0.0;        // floor on the smoothing length
     double h_tolerance = 1e-6; // relative tolerance on the neighbour count
     int h_max_iterations = 64;
-    // Verlet-list skin: lists hold pairs within 2 (1 + skin) h and are kept while no pair
-    // within 2h can be missing (verlet_list.hpp). A cost setting only: results change by
-    // the rounding of a different summation order.
+    // Verlet-list skin: lists hold pairs within 2 h + 2 skin max(h, mean h) (ListReach) and
+    // are kept while no pair within 2h can be missing (verlet_list.hpp). A cost setting only:
+    // results change by the rounding of a different summation order.
     double neighbour_skin = 0.2;
     // The neighbour search's cell side in units of the mean h (times 1 + skin for a Verlet
     // list's wider reach). Each cell's candidates are gathered once for all its particles:
