@@ -145,12 +145,13 @@ TEST_P(NeighbourSimd, DistancesFromParticleGiveTheLoopsBits) {
         std::vector<std::uint32_t> neighbours(count);
         for (std::size_t k = 0; k < count; ++k)
             neighbours[k] = static_cast<std::uint32_t>((7 * k + 3) % 60);
+        std::vector<PositionRecord> positions;
+        for (std::size_t k = 0; k < particles.x.size(); ++k)
+            positions.push_back({particles.x[k], particles.y[k], particles.z[k], 0.0});
         std::vector<double> expected(count), actual(count);
-        distances_from_particle_one_by_one(particles.x.data(), particles.y.data(),
-                                           particles.z.data(), 11, neighbours.data(), count, box,
+        distances_from_particle_one_by_one(positions.data(), 11, neighbours.data(), count, box,
                                            expected.data());
-        distances_from_particle(particles.x.data(), particles.y.data(), particles.z.data(), 11,
-                                neighbours.data(), count, box, actual.data());
+        distances_from_particle(positions.data(), 11, neighbours.data(), count, box, actual.data());
         for (std::size_t k = 0; k < count; ++k)
             EXPECT_TRUE(same_bits(actual[k], expected[k]))
                 << "neighbour " << k << " of " << count << ": " << actual[k] << " against "

@@ -1,7 +1,8 @@
 // The banded selection of the study's h rule against a full std::nth_element, over a grid of
 // list sizes, ranks and guesses (good, off by more than the band, far off), with and without
 // weights, with ties: it must give the same element, bit for bit, or nothing exactly when too
-// few are counted.
+// few are counted. The ties of the 1000-distance lists put dozens in the band, past the
+// insertion sort's reach (rank_selection.cpp), so that both of its selections are checked.
 #include "remora/sph/rank_selection.hpp"
 
 #include <gtest/gtest.h>
@@ -60,7 +61,7 @@ TEST_P(RankSelection, GivesTheFullSelectionsElement) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Grid, RankSelection,
-                         testing::Combine(testing::Values<std::size_t>(0, 40, 150),
+                         testing::Combine(testing::Values<std::size_t>(0, 40, 150, 1000),
                                           testing::Values<std::size_t>(1, 58), testing::Bool(),
                                           testing::Bool()));
 

@@ -5,7 +5,8 @@
 //   cell's box;
 // - the list build keeps, of one particle's candidates, those within its support, with their
 //   distances, and apart those of them that lie outside the candidate's own support;
-// - the list's distance pass measures a particle's distances to its listed neighbours.
+// - the list's distance pass measures a particle's distances to its listed neighbours, from
+//   position records (PositionRecord), each one load, transposed into lanes.
 // A loop that keeps its items one at a time is a chain of dependent stores, and GCC neither
 // gathers under this machine's tuning nor vectorises a square root that may set errno; the
 // lanes gather, compress and take eight roots at once. Both forms give the same items in the
@@ -69,14 +70,6 @@ inline std::size_t gather_near_box_one_by_one(const CellParticles& in, const Nea
 }
 
 #ifdef REMORA_AVX512
-// minimum_image in eight lanes, with its bits: a masked subtraction leaves a lane as its
-// "- 0.0" does.
-inline __m512d minimum_image_avx512(__m512d d, __m512d length, __m512d threshold) {
-    d = _mm512_mask_sub_pd(d, _mm512_cmp_pd_mask(d, threshold, _CMP_GT_OQ), d, length);
-    const __m512d negative_threshold = _mm512_sub_pd(_mm512_setzero_pd(), threshold);
-    return _mm512_mask_add_pd(d, _mm512_cmp_pd_mask(d, negative_threshold, _CMP_LT_OQ), d, length);
-}
-
 // gap_to_box in eight lanes, with the same bits: max(0, v) returns v for v = -0 or NaN, as
 // std::max(v, 0) does.
 inline __m512d gap_to_box_avx512(__m512d coordinate, const NearBox& box, int axis) {
@@ -229,48 +222,53 @@ inline KeptCounts keep_candidates(const CandidateColumns& in, std::uint32_t self
 #endif
 }
 
+// A particle's position as the list's distance pass reads it: one aligned 32-byte load a
+// neighbour, where three columns cost three gathers (results/bench.md).
+struct alignas(32) PositionRecord {
+    double x, y, z, unused;
+};
+
 // out[k] = |x_i - x_j| (minimum image) for j = neighbour[k], k < count: Box::separation's
 // arithmetic, bit for bit, without its branches.
-inline void distances_from_particle_one_by_one(const double* __restrict x,
-                                               const double* __restrict y,
-                                               const double* __restrict z, std::size_t i,
+inline void distances_from_particle_one_by_one(const PositionRecord* __restrict position,
+                                               std::size_t i,
                                                const std::uint32_t* __restrict neighbour,
                                                std::size_t count, const Box& box,
                                                double* __restrict out) {
-    const double xi = x[i], yi = y[i], zi = z[i];
+    const PositionRecord self = position[i];
     const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
     const std::array<double, 3> half = box.image_thresholds();
     const double hx = half[0], hy = half[1], hz = half[2];
     for (std::size_t k = 0; k < count; ++k) {
-        const std::uint32_t j = neighbour[k];
-        const double dx = minimum_image(xi - x[j], lx, hx);
-        const double dy = minimum_image(yi - y[j], ly, hy);
-        const double dz = minimum_image(zi - z[j], lz, hz);
+        const PositionRecord& other = position[neighbour[k]];
+        const double dx = minimum_image(self.x - other.x, lx, hx);
+        const double dy = minimum_image(self.y - other.y, ly, hy);
+        const double dz = minimum_image(self.z - other.z, lz, hz);
         out[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
     }
 }
 
 #ifdef REMORA_AVX512
-inline void distances_from_particle_avx512(const double* x, const double* y, const double* z,
-                                           std::size_t i, const std::uint32_t* neighbour,
-                                           std::size_t count, const Box& box, double* out) {
+inline void distances_from_particle_avx512(const PositionRecord* position, std::size_t i,
+                                           const std::uint32_t* neighbour, std::size_t count,
+                                           const Box& box, double* out) {
     const std::array<double, 3> half = box.image_thresholds();
-    const __m512d xi = _mm512_set1_pd(x[i]), yi = _mm512_set1_pd(y[i]), zi = _mm512_set1_pd(z[i]);
+    const __m512d xi = _mm512_set1_pd(position[i].x), yi = _mm512_set1_pd(position[i].y),
+                  zi = _mm512_set1_pd(position[i].z);
     const __m512d lx = _mm512_set1_pd(box.size[0]), ly = _mm512_set1_pd(box.size[1]),
                   lz = _mm512_set1_pd(box.size[2]);
     const __m512d hx = _mm512_set1_pd(half[0]), hy = _mm512_set1_pd(half[1]),
                   hz = _mm512_set1_pd(half[2]);
-    const __m512d zero = _mm512_setzero_pd();
     for (std::size_t k = 0; k < count; k += 8) {
         const std::size_t lanes = count - k < 8 ? count - k : 8;
         const auto valid = static_cast<__mmask8>((1u << lanes) - 1u);
-        const __m256i j = _mm256_maskz_loadu_epi32(valid, neighbour + k);
-        const __m512d dx = minimum_image_avx512(
-            _mm512_sub_pd(xi, _mm512_mask_i32gather_pd(zero, valid, j, x, 8)), lx, hx);
-        const __m512d dy = minimum_image_avx512(
-            _mm512_sub_pd(yi, _mm512_mask_i32gather_pd(zero, valid, j, y, 8)), ly, hy);
-        const __m512d dz = minimum_image_avx512(
-            _mm512_sub_pd(zi, _mm512_mask_i32gather_pd(zero, valid, j, z, 8)), lz, hz);
+        // Lanes beyond the count read the first neighbour's record and are never stored.
+        const Columns4 other = transpose_rows([&](std::size_t lane) {
+            return &position[neighbour[k + (lane < lanes ? lane : 0)]].x;
+        });
+        const __m512d dx = minimum_image_avx512(_mm512_sub_pd(xi, other.column[0]), lx, hx);
+        const __m512d dy = minimum_image_avx512(_mm512_sub_pd(yi, other.column[1]), ly, hy);
+        const __m512d dz = minimum_image_avx512(_mm512_sub_pd(zi, other.column[2]), lz, hz);
         const __m512d r_squared = _mm512_add_pd(
             _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
         _mm512_mask_storeu_pd(out + k, valid, _mm512_maskz_sqrt_pd(valid, r_squared));
@@ -279,13 +277,13 @@ inline void distances_from_particle_avx512(const double* x, const double* y, con
 #endif
 
 // The list's distance pass: the AVX-512 form where the build targets it, else the loop.
-inline void distances_from_particle(const double* x, const double* y, const double* z,
-                                    std::size_t i, const std::uint32_t* neighbour,
-                                    std::size_t count, const Box& box, double* out) {
+inline void distances_from_particle(const PositionRecord* position, std::size_t i,
+                                    const std::uint32_t* neighbour, std::size_t count,
+                                    const Box& box, double* out) {
 #ifdef REMORA_AVX512
-    distances_from_particle_avx512(x, y, z, i, neighbour, count, box, out);
+    distances_from_particle_avx512(position, i, neighbour, count, box, out);
 #else
-    distances_from_particle_one_by_one(x, y, z, i, neighbour, count, box, out);
+    distances_from_particle_one_by_one(position, i, neighbour, count, box, out);
 #endif
 }
 

@@ -1,6 +1,7 @@
 #include "remora/sph/hydro_forces.hpp"
 
 #include "remora/sph/hydro_forces_kern.hpp"
+#include "remora/sph/neighbour_pack.hpp"
 #include "remora/sph/symmetrisation.hpp"
 
 #include <algorithm>
@@ -141,26 +142,6 @@ std::size_t accumulate(const HydroArrays& a, const Box& box, const NeighbourList
     return neighbours.count(i);
 }
 
-// One particle's neighbours, packed into contiguous columns, and what each exerts on it.
-struct PackedNeighbours {
-    std::vector<double> dx, dy, dz, dvx, dvy, dvz;
-    std::vector<double> mass, h, density, pressure, sound_speed, viscosity_factor;
-    std::vector<double> ax, ay, az, du, abs_mu;
-    void reserve(std::size_t size) {
-        if (dx.size() >= size) return;
-        for (std::vector<double>* column :
-             {&dx, &dy, &dz, &dvx, &dvy, &dvz, &mass, &h, &density, &pressure, &sound_speed,
-              &viscosity_factor, &ax, &ay, &az, &du, &abs_mu})
-            column->resize(size + size / 2);
-    }
-};
-
-// One particle as the packed loop reads it, in one record: a neighbour's data then sit on one
-// or two cache lines rather than on one line in each of twelve arrays.
-struct ParticleRecord {
-    double x, y, z, vx, vy, vz, mass, h, density, pressure, sound_speed, viscosity_factor;
-};
-
 void fill_records(const HydroArrays& a, std::size_t count, std::vector<ParticleRecord>& records) {
     records.resize(count);
 #pragma omp parallel for schedule(static)
@@ -169,31 +150,6 @@ void fill_records(const HydroArrays& a, std::size_t count, std::vector<ParticleR
                       a.vx[i],       a.vy[i],          a.vz[i],
                       a.mass[i],     a.h[i],           a.density[i],
                       a.pressure[i], a.sound_speed[i], a.balsara ? a.balsara[i] : 1.0};
-}
-
-// Copies i's neighbours' data into the columns: their separations (Box::separation's bits,
-// without its branches) and relative velocities, and what the pair function reads of them.
-void pack_neighbours(std::span<const ParticleRecord> records, const Box& box, std::size_t i,
-                     std::span<const std::uint32_t> neighbours, PackedNeighbours& p) {
-    const double lx = box.size[0], ly = box.size[1], lz = box.size[2];
-    const std::array<double, 3> half = box.image_thresholds();
-    const double hx = half[0], hy = half[1], hz = half[2];
-    const ParticleRecord& self = records[i];
-    for (std::size_t k = 0; k < neighbours.size(); ++k) {
-        const ParticleRecord& other = records[neighbours[k]];
-        p.dx[k] = minimum_image(self.x - other.x, lx, hx);
-        p.dy[k] = minimum_image(self.y - other.y, ly, hy);
-        p.dz[k] = minimum_image(self.z - other.z, lz, hz);
-        p.dvx[k] = self.vx - other.vx;
-        p.dvy[k] = self.vy - other.vy;
-        p.dvz[k] = self.vz - other.vz;
-        p.mass[k] = other.mass;
-        p.h[k] = other.h;
-        p.density[k] = other.density;
-        p.pressure[k] = other.pressure;
-        p.sound_speed[k] = other.sound_speed;
-        p.viscosity_factor[k] = other.viscosity_factor;
-    }
 }
 
 // The pair function over the columns, each pair independent of the others: GCC runs it in

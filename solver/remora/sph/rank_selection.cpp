@@ -22,6 +22,26 @@ std::optional<double> select_among_all(std::span<const double> distances,
     return *nth;
 }
 
+// The (position + 1)-th smallest of the band. The band holds about four values (the drag
+// scenes' mean), where an insertion sort costs a fifth of std::nth_element's set-up; both
+// return the same value.
+double nth_of_band(std::span<double> band, std::size_t position) {
+    constexpr std::size_t small_band = 16;
+    if (band.size() > small_band) {
+        const auto nth = band.begin() + static_cast<std::ptrdiff_t>(position);
+        std::nth_element(band.begin(), nth, band.end());
+        return *nth;
+    }
+    for (std::size_t k = 1; k < band.size(); ++k) {
+        const double value = band[k];
+        std::size_t slot = k;
+        for (; slot > 0 && band[slot - 1] > value; --slot)
+            band[slot] = band[slot - 1];
+        band[slot] = value;
+    }
+    return band[position];
+}
+
 } // namespace
 
 std::optional<double> nth_smallest(std::span<const double> distances,
@@ -71,10 +91,7 @@ std::optional<double> nth_smallest(std::span<const double> distances,
     if (!(below_low < rank && rank <= below_low + in_band))
         return select_among_all(distances, weights, rank, scratch);
     // The rank-th smallest overall is the (rank - below_low)-th smallest in [low, high).
-    const auto first = scratch.begin();
-    const auto nth = first + static_cast<std::ptrdiff_t>(rank - below_low - 1);
-    std::nth_element(first, nth, first + static_cast<std::ptrdiff_t>(in_band));
-    return *nth;
+    return nth_of_band({band, in_band}, rank - below_low - 1);
 }
 
 } // namespace remora

@@ -188,6 +188,17 @@ Failure solve_wider(const Particles& particles, const Box& box, const CellGrid& 
     }
 }
 
+void fill_positions(const Particles& particles, std::vector<PositionRecord>& records) {
+    const double* x = particles.data(Field::position_x);
+    const double* y = particles.data(Field::position_y);
+    const double* z = particles.data(Field::position_z);
+    const std::size_t count = particles.size();
+    records.resize(count);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < count; ++i)
+        records[i] = {x[i], y[i], z[i], 0.0};
+}
+
 double mean_density_guess(const Particles& particles, const Box& box, const SphConfig& config) {
     const double number_density = static_cast<double>(particles.size()) / box.volume();
     return 0.5 * std::cbrt(3.0 * config.neighbours / (4.0 * std::numbers::pi * number_density));
@@ -276,28 +287,42 @@ bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const
                                      VerletList& list, const ActiveSet& active,
                                      const std::optional<PhaseDecoupling>& decoupling,
                                      bool distances_current) {
-    const double* __restrict x = particles.data(Field::position_x);
-    const double* __restrict y = particles.data(Field::position_y);
-    const double* __restrict z = particles.data(Field::position_z);
     double* h = particles.data(Field::smoothing_length);
     const NeighbourWeighting weighting = NeighbourWeighting::of(particles, config, decoupling);
     const NeighbourList& pairs = list.pairs();
     double* __restrict distance = list.distances();
     const std::size_t count = active.size();
+    // This thread's, reused and never shrunk; the OpenMP threads read it through the pointer.
+    thread_local std::vector<PositionRecord> storage;
+    if (!distances_current) fill_positions(particles, storage);
+    const PositionRecord* position = storage.data();
+    // The distances of a block of particles, then their solves: a solve that read distances
+    // stored just before would wait on the stores (masked stores do not forward to loads on
+    // AMD's Zen 4), and the block's few kilobytes stay in the L1 cache meanwhile.
+    constexpr std::size_t block = 16;
+    const std::size_t blocks = (count + block - 1) / block;
     bool solved = true;
-#pragma omp parallel for schedule(dynamic, 256) reduction(&& : solved)
-    for (std::size_t n = 0; n < count; ++n) {
-        const std::size_t i = active[n];
-        const std::uint64_t begin = pairs.offsets[i], end = pairs.offsets[i + 1];
+#pragma omp parallel for schedule(dynamic, 16) reduction(&& : solved)
+    for (std::size_t b = 0; b < blocks; ++b) {
+        const std::size_t first = b * block, last = std::min(first + block, count);
         if (!distances_current)
-            distances_from_particle(x, y, z, i, pairs.indices.data() + begin, end - begin, box,
-                                    distance + begin);
-        thread_local std::vector<double> weights;
-        weighting.collect<std::uint32_t>(i, {pairs.indices.data() + begin, end - begin}, weights);
-        int iterations = 0;
-        solved =
-            solved && solve_within({distance + begin, distance + end}, weights, 0.5 * list.reach(i),
-                                   config, h[i], iterations) == Outcome::converged;
+            for (std::size_t n = first; n < last; ++n) {
+                const std::size_t i = active[n];
+                const std::uint64_t begin = pairs.offsets[i], end = pairs.offsets[i + 1];
+                distances_from_particle(position, i, pairs.indices.data() + begin, end - begin, box,
+                                        distance + begin);
+            }
+        for (std::size_t n = first; n < last; ++n) {
+            const std::size_t i = active[n];
+            const std::uint64_t begin = pairs.offsets[i], end = pairs.offsets[i + 1];
+            thread_local std::vector<double> weights;
+            weighting.collect<std::uint32_t>(i, {pairs.indices.data() + begin, end - begin},
+                                             weights);
+            int iterations = 0;
+            solved = solved &&
+                     solve_within({distance + begin, distance + end}, weights, 0.5 * list.reach(i),
+                                  config, h[i], iterations) == Outcome::converged;
+        }
     }
     return solved;
 }
