@@ -104,10 +104,15 @@ TEST_P(NeighbourSimd, KeepCandidatesKeepsWhatTheLoopKeeps) {
         std::vector<double> distance_squared(count);
         for (std::size_t k = 0; k < count; ++k)
             distance_squared[k] = 0.1 * (in.x[k] * in.x[k] + in.y[k] * in.y[k]);
+        // The candidates' reaches, 0.02-0.4, and one exactly at its own reach.
+        std::vector<double> reach(in.h);
+        for (double& value : reach)
+            value *= 2.0;
         if (count > 4) distance_squared[4] = 0.04; // exactly at the support
         if (count > 6) distance_squared[6] = std::numeric_limits<double>::quiet_NaN();
+        if (count > 8) distance_squared[8] = reach[8] * reach[8];
         const std::uint32_t self = count > 2 ? in.index[2] : 0;
-        const CandidateColumns candidates{in.index.data(), distance_squared.data(), in.h.data(),
+        const CandidateColumns candidates{in.index.data(), distance_squared.data(), reach.data(),
                                           count};
         struct Streams {
             std::vector<std::uint32_t> index, scatter_index;
@@ -119,12 +124,9 @@ TEST_P(NeighbourSimd, KeepCandidatesKeepsWhatTheLoopKeeps) {
                         scatter_distance.data()};
             }
         } expected(count), actual(count);
-        // A typical h in the middle of the candidates' (0.01-0.2), so that both sides of the
-        // max in ListReach::of are taken.
-        const ListReach reach{0.2, 0.1};
         const KeptCounts counts_expected =
-            keep_candidates_one_by_one(candidates, self, 0.04, reach, expected.out());
-        const KeptCounts counts = keep_candidates(candidates, self, 0.04, reach, actual.out());
+            keep_candidates_one_by_one(candidates, self, 0.04, expected.out());
+        const KeptCounts counts = keep_candidates(candidates, self, 0.04, actual.out());
         ASSERT_EQ(counts.kept, counts_expected.kept) << count << " candidates";
         ASSERT_EQ(counts.scatter, counts_expected.scatter) << count << " candidates";
         for (std::size_t k = 0; k < counts.kept; ++k) {

@@ -230,5 +230,42 @@ TEST(VerletReuse, ClumpMovingAsAWholeKeepsItsList) {
     EXPECT_FALSE(verlet.covers(particles, box));
 }
 
+// The fastest movers at the build, VerletList::wide_fraction of the particles, get a wide
+// reach (verlet_list.hpp). They move by 0.02 and the rest by 0.012, and the list is kept and
+// gives the brute-force pairs. Against a narrow skin of 2 x 0.3 x max(h, mean h), 0.03 to
+// 0.036, a mover's deviation counted twice (0.04) would end the list, and so would a narrow
+// particle's bound if it counted the movers' (0.012 + 0.02); a wide skin is twice the narrow
+// one. When every particle has the same velocity the build cannot tell the movers, and the
+// same moves are refused.
+TEST(VerletReuse, FastMoversGetAWideReach) {
+    const Box box{{1.0, 0.8, 1.0}, true};
+    const double skin = 0.3, move = 0.02;
+    for (const bool movers_foreseen : {true, false}) {
+        Particles particles = random_particles(1500, 0.05, 0.2, 43);
+        for (const Field f : {Field::velocity_x, Field::velocity_y, Field::velocity_z})
+            particles.enable(f);
+        const auto movers = static_cast<std::size_t>(VerletList::wide_fraction * 1500);
+        ASSERT_GT(movers, 0u);
+        auto& vx = particles[Field::velocity_x];
+        for (std::size_t n = 0; n < movers; ++n)
+            vx[100 * n + 7] = movers_foreseen ? 1.0 : 0.0;
+        CellGrid grid;
+        grid.build(particles, box, 1.5 * (1.0 + skin) * 0.05);
+        VerletList verlet;
+        verlet.build(particles, box, grid, skin);
+        const Particles at_build = particles;
+        displace(particles, box, 0.012, 47);
+        for (std::size_t n = 0; n < movers; ++n) {
+            const std::size_t i = 100 * n + 7;
+            for (const Field f : {Field::position_x, Field::position_y, Field::position_z})
+                particles[f][i] = at_build[f][i];
+            particles[Field::position_x][i] = box.wrap(at_build[Field::position_x][i] + move, 0);
+        }
+        measure_list_distances(particles, box, verlet);
+        EXPECT_EQ(verlet.covers(particles, box), movers_foreseen);
+        if (movers_foreseen) expect_brute_force_pairs(particles, box, verlet);
+    }
+}
+
 } // namespace
 } // namespace remora

@@ -12,7 +12,6 @@
 // lanes gather, compress and take eight roots at once. Both forms give the same items in the
 // same order with the same bits (tests/unit/test_neighbour_simd.cpp).
 #include "remora/core/box.hpp"
-#include "remora/core/list_reach.hpp"
 #include "remora/core/simd.hpp"
 
 #include <algorithm>
@@ -23,11 +22,13 @@
 
 namespace remora {
 
-// The particles order[begin, end) of one cell, read at x[order[k]] and so on.
+// The particles order[begin, end) of one cell, read at x[order[k]] and so on, with a column
+// copied beside their positions: each particle's list reach R_j in the list build, null (not
+// copied) in the smoothing-length search.
 struct CellParticles {
     const std::uint32_t* order;
     std::uint32_t begin, end;
-    const double *x, *y, *z, *smoothing_length;
+    const double *x, *y, *z, *reach;
 };
 
 // The box that candidates are kept near: per axis its centre, half side, the periodic length
@@ -39,7 +40,7 @@ struct NearBox {
 
 struct GatheredCandidates {
     std::uint32_t* index;
-    double *x, *y, *z, *smoothing_length;
+    double *x, *y, *z, *reach;
 };
 
 // The distance from the box along one axis: minimum_image's arithmetic, then
@@ -61,7 +62,7 @@ inline std::size_t gather_near_box_one_by_one(const CellParticles& in, const Nea
         out.x[slot] = in.x[j];
         out.y[slot] = in.y[j];
         out.z[slot] = in.z[j];
-        out.smoothing_length[slot] = in.smoothing_length[j];
+        if (in.reach) out.reach[slot] = in.reach[j];
         const double gx = gap_to_box(in.x[j], box, 0), gy = gap_to_box(in.y[j], box, 1),
                      gz = gap_to_box(in.z[j], box, 2);
         slot += gx * gx + gy * gy + gz * gz < box.radius_squared ? 1 : 0;
@@ -100,12 +101,13 @@ inline std::size_t gather_near_box_avx512(const CellParticles& in, const NearBox
             _mm512_add_pd(_mm512_mul_pd(gx, gx), _mm512_mul_pd(gy, gy)), _mm512_mul_pd(gz, gz));
         const auto keep = static_cast<__mmask8>(
             valid & _mm512_cmp_pd_mask(gap_squared, radius_squared, _CMP_LT_OQ));
-        const __m512d h = _mm512_mask_i32gather_pd(zero, keep, j, in.smoothing_length, 8);
         compress_store(out.index + slot, keep, j);
         compress_store(out.x + slot, keep, x);
         compress_store(out.y + slot, keep, y);
         compress_store(out.z + slot, keep, z);
-        compress_store(out.smoothing_length + slot, keep, h);
+        if (in.reach)
+            compress_store(out.reach + slot, keep,
+                           _mm512_mask_i32gather_pd(zero, keep, j, in.reach, 8));
         slot += static_cast<unsigned>(__builtin_popcount(keep));
     }
     return slot;
@@ -126,7 +128,7 @@ inline std::size_t gather_near_box(const CellParticles& in, const NearBox& box,
 struct CandidateColumns {
     const std::uint32_t* index;
     const double* distance_squared;
-    const double* smoothing_length; // h_j
+    const double* reach; // R_j
     std::size_t count;
 };
 
@@ -134,8 +136,8 @@ struct KeptPairs {
     std::uint32_t* index;
     double* distance; // |r|: the same bits as distances_from_particle gives, since the
                       // candidates' squares are Box::separation's
-    // The kept pairs that lie outside the candidate's own support, r^2 >= (4 reach^2) h_j^2,
-    // again: i is only a scatter neighbour of those j, and the union adds it to their lists.
+    // The kept pairs that lie outside the candidate's own reach, r^2 >= R_j^2, again: i is
+    // only a scatter neighbour of those j, and the union adds it to their lists.
     std::uint32_t* scatter_index;
     double* scatter_distance;
 };
@@ -145,15 +147,13 @@ struct KeptCounts {
 };
 
 // Keeps candidate k when r_k^2 < support_squared and it is not self, and apart those with
-// r_k >= R_k (ListReach). out has room for every candidate in both streams.
+// r_k >= R_k. out has room for every candidate in both streams.
 inline KeptCounts keep_candidates_one_by_one(const CandidateColumns& in, std::uint32_t self,
-                                             double support_squared, const ListReach& reach,
-                                             const KeptPairs& out) {
+                                             double support_squared, const KeptPairs& out) {
     KeptCounts counts;
     for (std::size_t k = 0; k < in.count; ++k) {
         const std::uint32_t j = in.index[k];
         const double r_squared = in.distance_squared[k];
-        const double h = in.smoothing_length[k];
         // Every candidate is written and only the kept ones are advanced past: no branch.
         const std::size_t kept = (r_squared < support_squared) & (j != self);
         out.index[counts.kept] = j;
@@ -161,8 +161,7 @@ inline KeptCounts keep_candidates_one_by_one(const CandidateColumns& in, std::ui
         out.scatter_index[counts.scatter] = j;
         out.scatter_distance[counts.scatter] = r_squared;
         counts.kept += kept;
-        const double candidate_reach = reach.of(h);
-        counts.scatter += kept & (r_squared >= candidate_reach * candidate_reach);
+        counts.scatter += kept & (r_squared >= in.reach[k] * in.reach[k]);
     }
     // The square roots of the kept pairs only.
     for (std::size_t k = 0; k < counts.kept; ++k)
@@ -174,11 +173,8 @@ inline KeptCounts keep_candidates_one_by_one(const CandidateColumns& in, std::ui
 
 #ifdef REMORA_AVX512
 inline KeptCounts keep_candidates_avx512(const CandidateColumns& in, std::uint32_t self,
-                                         double support_squared, const ListReach& reach,
-                                         const KeptPairs& out) {
+                                         double support_squared, const KeptPairs& out) {
     const __m512d support = _mm512_set1_pd(support_squared);
-    const __m512d two = _mm512_set1_pd(2.0), skin = _mm512_set1_pd(2.0 * reach.skin),
-                  typical_h = _mm512_set1_pd(reach.typical_h);
     const __m256i self_index = _mm256_set1_epi32(static_cast<int>(self));
     KeptCounts counts;
     for (std::size_t k = 0; k < in.count; k += 8) {
@@ -186,15 +182,11 @@ inline KeptCounts keep_candidates_avx512(const CandidateColumns& in, std::uint32
         const std::size_t lanes = in.count - k < 8 ? in.count - k : 8;
         const auto valid = static_cast<__mmask8>((1u << lanes) - 1u);
         const __m512d r_squared = _mm512_maskz_loadu_pd(valid, in.distance_squared + k);
-        const __m512d h = _mm512_maskz_loadu_pd(valid, in.smoothing_length + k);
+        const __m512d candidate_reach = _mm512_maskz_loadu_pd(valid, in.reach + k);
         const __m256i j = _mm256_maskz_loadu_epi32(valid, in.index + k);
         const auto keep =
             static_cast<__mmask8>(valid & _mm512_cmp_pd_mask(r_squared, support, _CMP_LT_OQ) &
                                   _mm256_cmpneq_epi32_mask(j, self_index));
-        // ListReach::of in lanes: max(typical, h) returns h unless typical > h, as
-        // std::max(h, typical) does (NaN too).
-        const __m512d candidate_reach = _mm512_add_pd(
-            _mm512_mul_pd(two, h), _mm512_mul_pd(skin, _mm512_maskz_max_pd(0xFF, typical_h, h)));
         const __mmask8 scatter = _mm512_mask_cmp_pd_mask(
             keep, r_squared, _mm512_mul_pd(candidate_reach, candidate_reach), _CMP_GE_OQ);
         // Eight square roots in one instruction cost less than the kept ones one by one (the
@@ -213,12 +205,11 @@ inline KeptCounts keep_candidates_avx512(const CandidateColumns& in, std::uint32
 
 // The build's filter: the AVX-512 form where the build targets it, else the loop.
 inline KeptCounts keep_candidates(const CandidateColumns& in, std::uint32_t self,
-                                  double support_squared, const ListReach& reach,
-                                  const KeptPairs& out) {
+                                  double support_squared, const KeptPairs& out) {
 #ifdef REMORA_AVX512
-    return keep_candidates_avx512(in, self, support_squared, reach, out);
+    return keep_candidates_avx512(in, self, support_squared, out);
 #else
-    return keep_candidates_one_by_one(in, self, support_squared, reach, out);
+    return keep_candidates_one_by_one(in, self, support_squared, out);
 #endif
 }
 

@@ -78,18 +78,17 @@ std::array<double, 3> CellGrid::cell_centre(std::size_t cell) const {
 }
 
 void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, std::size_t cell,
-                            double radius) {
+                            double radius, const double* reach_column) {
     const auto& order = grid.order();
     const double* __restrict px = particles.data(Field::position_x);
     const double* __restrict py = particles.data(Field::position_y);
     const double* __restrict pz = particles.data(Field::position_z);
-    const double* __restrict ph = particles.data(Field::smoothing_length);
     std::size_t total = 0;
     grid.for_each_cell_near_cell(cell, radius, [&](std::size_t other) {
         total += grid.cell_end(other) - grid.cell_begin(other);
     });
     if (index.size() < total) {
-        for (std::vector<double>* column : {&x, &y, &z, &smoothing_length, &distance_squared})
+        for (std::vector<double>* column : {&x, &y, &z, &reach, &distance_squared})
             column->resize(total);
         index.resize(total);
     }
@@ -112,9 +111,10 @@ void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, st
     std::size_t slot = 0;
     grid.for_each_cell_near_cell(cell, radius, [&](std::size_t other) {
         slot += gather_near_box(
-            {order.data(), grid.cell_begin(other), grid.cell_end(other), px, py, pz, ph}, near,
+            {order.data(), grid.cell_begin(other), grid.cell_end(other), px, py, pz, reach_column},
+            near,
             {index.data() + slot, x.data() + slot, y.data() + slot, z.data() + slot,
-             smoothing_length.data() + slot});
+             reach.data() + slot});
     });
     count = slot;
 }
@@ -141,7 +141,15 @@ void CandidateBlock::distances_from(const Box& box, double xi, double yi, double
 
 void build_neighbour_list(const Particles& particles, const Box& box, const CellGrid& grid,
                           NeighbourList& list, const ListReach& reach) {
-    const double* __restrict h = particles.data(Field::smoothing_length);
+    const double* h = particles.data(Field::smoothing_length);
+    list.reach.resize(particles.size());
+    for (std::size_t i = 0; i < particles.size(); ++i)
+        list.reach[i] = reach.of(h[i]);
+    build_neighbour_list(particles, box, grid, list, list.reach);
+}
+
+void build_neighbour_list(const Particles& particles, const Box& box, const CellGrid& grid,
+                          NeighbourList& list, std::span<const double> reach) {
     const auto& order = grid.order();
     const std::size_t count = particles.size();
     const auto threads = static_cast<std::size_t>(omp_get_max_threads());
@@ -173,11 +181,12 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     auto radius_of_cell = [&](std::size_t cell) {
         double largest = 0.0;
         for (std::uint32_t k = grid.cell_begin(cell); k < grid.cell_end(cell); ++k)
-            largest = std::max(largest, h[order[k]]);
-        return reach.of(largest);
+            largest = std::max(largest, reach[order[k]]);
+        return largest;
     };
     for_each_particle_with_candidates(
-        particles, box, grid, radius_of_cell, [&](std::uint32_t i, const CandidateBlock& block) {
+        particles, box, grid, reach.data(), radius_of_cell,
+        [&](std::uint32_t i, const CandidateBlock& block) {
             const auto thread = static_cast<std::size_t>(omp_get_thread_num());
             auto& indices = list.thread_indices[thread].items;
             auto& distances = list.thread_distances[thread].items;
@@ -195,9 +204,8 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
                 scatter_distances.resize(scatter_used + candidates);
             }
             const KeptCounts kept = keep_candidates(
-                {block.index.data(), block.distance_squared.data(), block.smoothing_length.data(),
-                 candidates},
-                i, reach.of(h[i]) * reach.of(h[i]), reach,
+                {block.index.data(), block.distance_squared.data(), block.reach.data(), candidates},
+                i, reach[i] * reach[i],
                 {indices.data() + used, distances.data() + used,
                  scatter_indices.data() + scatter_used, scatter_distances.data() + scatter_used});
             list.gather_thread[i] = static_cast<std::uint32_t>(thread);

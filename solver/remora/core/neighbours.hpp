@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace remora {
@@ -86,24 +87,27 @@ private:
 struct CandidateBlock {
     std::vector<std::uint32_t> index;
     std::vector<double> x, y, z;
-    std::vector<double> smoothing_length; // h_j, read by the list build beside each distance
+    std::vector<double> reach;            // R_j, read by the list build beside each distance
     std::vector<double> distance_squared; // filled by distances_from()
     std::size_t count = 0;
 
     std::size_t size() const { return count; }
 
-    // Every particle within radius of the cell's box (minimum image), in cell order.
-    void gather(const Particles& particles, const CellGrid& grid, std::size_t cell, double radius);
+    // Every particle within radius of the cell's box (minimum image), in cell order, with
+    // its entry of reach_column (null: none).
+    void gather(const Particles& particles, const CellGrid& grid, std::size_t cell, double radius,
+                const double* reach_column);
     // distance_squared[k] = |x_i - x_k|^2 (minimum image) for every candidate k.
     void distances_from(const Box& box, double xi, double yi, double zi);
 };
 
 // Runs visit(i, block) for every particle i, in parallel over cells; block holds the
-// candidates within radius_of_cell(cell) of i's cell, with distances from i filled in.
+// candidates within radius_of_cell(cell) of i's cell, with distances from i filled in, and
+// their entries of reach_column where it is not null.
 template <class RadiusOfCell, class Visit>
 void for_each_particle_with_candidates(const Particles& particles, const Box& box,
-                                       const CellGrid& grid, RadiusOfCell&& radius_of_cell,
-                                       Visit&& visit);
+                                       const CellGrid& grid, const double* reach_column,
+                                       RadiusOfCell&& radius_of_cell, Visit&& visit);
 
 // One thread's growing buffer, on a cache line of its own: neighbouring threads appending to
 // adjacent vectors would otherwise write the same line at every push_back.
@@ -133,13 +137,17 @@ struct NeighbourList {
     std::vector<std::uint64_t> gather_offsets;
     std::vector<std::uint32_t> scatter_count;
     std::vector<std::uint64_t> cursor;
+    std::vector<double> reach; // R_i, when the build computes it from a ListReach
 
     std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
     std::size_t count(std::size_t i) const { return offsets[i + 1] - offsets[i]; }
 };
 
-// Builds the list of the pairs within max(R_i, R_j) from the current positions and smoothing
-// lengths; the grid must have been built from the same particles.
+// Builds the list of the pairs within max(R_i, R_j) from the current positions, for the
+// reach R_i of each particle; the grid must have been built from the same particles.
+void build_neighbour_list(const Particles& particles, const Box& box, const CellGrid& grid,
+                          NeighbourList& list, std::span<const double> reach);
+// The same with R_i = reach.of(h_i): by default 2 h_i, the interacting pairs.
 void build_neighbour_list(const Particles& particles, const Box& box, const CellGrid& grid,
                           NeighbourList& list, const ListReach& reach = {});
 
@@ -237,8 +245,8 @@ void CellGrid::for_each_cell_near_cell(std::size_t cell, double radius, VisitCel
 
 template <class RadiusOfCell, class Visit>
 void for_each_particle_with_candidates(const Particles& particles, const Box& box,
-                                       const CellGrid& grid, RadiusOfCell&& radius_of_cell,
-                                       Visit&& visit) {
+                                       const CellGrid& grid, const double* reach_column,
+                                       RadiusOfCell&& radius_of_cell, Visit&& visit) {
     const auto& order = grid.order();
     const double* x = particles.data(Field::position_x);
     const double* y = particles.data(Field::position_y);
@@ -252,7 +260,7 @@ void for_each_particle_with_candidates(const Particles& particles, const Box& bo
 #pragma omp for schedule(dynamic, 16)
         for (std::size_t cell = 0; cell < cells; ++cell) {
             if (grid.cell_begin(cell) == grid.cell_end(cell)) continue;
-            block.gather(particles, grid, cell, radius_of_cell(cell));
+            block.gather(particles, grid, cell, radius_of_cell(cell), reach_column);
             for (std::uint32_t k = grid.cell_begin(cell); k < grid.cell_end(cell); ++k) {
                 const std::uint32_t i = order[k];
                 block.distances_from(box, x[i], y[i], z[i]);

@@ -1,40 +1,53 @@
 #include "remora/core/verlet_list.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <omp.h>
 
 namespace remora {
 
 // Why covers() is enough. Let D_k be particle k's displacement since the build, g(k) its
-// group, W_g the mean displacement of group g, e_k = |D_k - W_g(k)| and E_g the largest e_k in
-// g. Take a pair (i, j) missing from the list, so r0 >= max(R_i, R_j) at the build, and call i
-// the one with the larger smoothing length now (h_i >= h_j). The separation now is the build
+// group, W_g the mean displacement of group g and e_k = |D_k - W_g(k)|. Take a pair (i, j)
+// missing from the list, so r0 >= max(R_i, R_j) at the build. The separation now is the build
 // separation shifted by D_i - D_j (images included), so
-//   r >= r0 - |D_i - D_j| >= R_i - (e_i + |W_g(i) - W_g(j)| + E_g(j)).
-// Group g(j) has a member with h <= h_i, so covers() bounds the bracket by the largest of
-// E_g + |W_g(i) - W_g| over groups whose smallest h is at most h_i, and requires
-//   2 h_i + e_i + that largest <= R_i   for every i.
-// Then r >= 2 h_i = 2 max(h_i, h_j): no missing pair interacts, and none lies within the
-// gather radius of either particle. The list therefore serves the smoothing-length solve and
-// every pair sum exactly as a fresh cell search would.
+//   r >= r0 - |D_i - D_j| >= max(R_i, R_j) - (e_i + |W_g(i) - W_g(j)| + e_j).
+// - One of them wide, say i: e_j + |W_g(i) - W_g(j)| is at most the largest of
+//   (E_g + |W_g(i) - W_g|) over every group, E_g its largest e of any member, and covers()
+//   requires 2 max(h_i, largest h) + e_i + that largest <= R_i. Then r >= 2 max(h_i, h_j).
+// - Both narrow, and i the one with the larger smoothing length now (h_i >= h_j): group g(j)
+//   has a narrow member with h <= h_i, so covers() bounds the bracket by the largest of
+//   E_g + |W_g(i) - W_g| over groups whose smallest narrow h is at most h_i, E_g now the
+//   largest e of their narrow members, and requires 2 h_i + e_i + that largest <= R_i. Then
+//   r >= 2 h_i = 2 max(h_i, h_j).
+// So no missing pair interacts, and none lies within the gather radius of either particle: the
+// list serves the smoothing-length solve and every pair sum exactly as a fresh cell search
+// would, whichever particles are wide.
 
 void VerletList::build(const Particles& particles, const Box& box, const CellGrid& grid,
                        double skin) {
     const std::size_t count = particles.size();
     const double* h = particles.data(Field::smoothing_length);
-    double total_h = 0.0;
-    for (std::size_t i = 0; i < count; ++i)
+    double total_h = 0.0, largest_h = 0.0;
+    for (std::size_t i = 0; i < count; ++i) {
         total_h += h[i];
+        largest_h = std::max(largest_h, h[i]);
+    }
     const ListReach reach{skin, count > 0 ? total_h / static_cast<double>(count) : 0.0};
-    build_neighbour_list(particles, box, grid, pairs_, reach);
-    x0_.assign(particles[Field::position_x].begin(), particles[Field::position_x].end());
-    y0_.assign(particles[Field::position_y].begin(), particles[Field::position_y].end());
-    z0_.assign(particles[Field::position_z].begin(), particles[Field::position_z].end());
     reach_.resize(count);
     for (std::size_t i = 0; i < count; ++i)
         reach_[i] = reach.of(h[i]);
+    choose_wide(particles, reach);
+    for (std::size_t i = 0; i < count; ++i)
+        if (wide_[i])
+            reach_[i] =
+                2.0 * std::max(h[i], largest_h) + wide_budget_factor * (reach_[i] - 2.0 * h[i]);
+    build_neighbour_list(particles, box, grid, pairs_, reach_);
+    x0_.assign(particles[Field::position_x].begin(), particles[Field::position_x].end());
+    y0_.assign(particles[Field::position_y].begin(), particles[Field::position_y].end());
+    z0_.assign(particles[Field::position_z].begin(), particles[Field::position_z].end());
     deviation_.resize(count);
     built_ = true;
     ++builds_;
@@ -42,6 +55,46 @@ void VerletList::build(const Particles& particles, const Box& box, const CellGri
 
 int VerletList::group_of(const Particles& particles, std::size_t i) const {
     return particles.has(Field::phase) ? static_cast<int>(particles[Field::phase][i]) : 0;
+}
+
+void VerletList::choose_wide(const Particles& particles, const ListReach& reach) {
+    const std::size_t count = particles.size();
+    wide_.assign(count, 0);
+    const auto wide_count = static_cast<std::size_t>(wide_fraction * static_cast<double>(count));
+    // Without velocities (a bare set of positions) there is no mover to foresee.
+    if (wide_count == 0 || !(reach.skin > 0.0) || !particles.has(Field::velocity_x)) return;
+    const double* v[3] = {particles.data(Field::velocity_x), particles.data(Field::velocity_y),
+                          particles.data(Field::velocity_z)};
+    const double* h = particles.data(Field::smoothing_length);
+    // Each group's mean velocity: its three sums, then its member count.
+    std::vector<std::array<double, 4>>& mean_velocity = mean_velocities_;
+    std::fill(mean_velocity.begin(), mean_velocity.end(), std::array<double, 4>{});
+    for (std::size_t i = 0; i < count; ++i) {
+        const auto g = static_cast<std::size_t>(group_of(particles, i));
+        if (g >= mean_velocity.size()) mean_velocity.resize(g + 1, {0.0, 0.0, 0.0, 0.0});
+        for (int a = 0; a < 3; ++a)
+            mean_velocity[g][a] += v[a][i];
+        mean_velocity[g][3] += 1.0;
+    }
+    for (auto& mean : mean_velocity)
+        for (int a = 0; a < 3; ++a)
+            mean[a] /= std::max(mean[3], 1.0);
+    // Speed against the group's mean, in units of the particle's own budget: who would use it
+    // up first.
+    scores_.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        const auto& mean = mean_velocity[static_cast<std::size_t>(group_of(particles, i))];
+        double squared = 0.0;
+        for (int a = 0; a < 3; ++a)
+            squared += (v[a][i] - mean[a]) * (v[a][i] - mean[a]);
+        scores_[i] = {std::sqrt(squared) / (reach.of(h[i]) - 2.0 * h[i]),
+                      static_cast<std::uint32_t>(i)};
+    }
+    // The wide_count largest (score, index): a set that does not depend on the sort's order.
+    const auto nth = scores_.begin() + static_cast<std::ptrdiff_t>(wide_count);
+    std::nth_element(scores_.begin(), nth, scores_.end(), std::greater<>());
+    for (auto score = scores_.begin(); score != nth; ++score)
+        wide_[score->second] = 1;
 }
 
 void VerletList::measure_groups(const Particles& particles, const Box& box) {
@@ -71,6 +124,7 @@ void VerletList::measure_groups(const Particles& particles, const Box& box) {
             component /= static_cast<double>(std::max<std::size_t>(group.members, 1));
         group.smallest_h = std::numeric_limits<double>::infinity();
     }
+    largest_h_ = 0.0;
     for (std::size_t i = 0; i < count; ++i) {
         Group& group = groups_[static_cast<std::size_t>(group_of(particles, i))];
         double d[3];
@@ -78,8 +132,12 @@ void VerletList::measure_groups(const Particles& particles, const Box& box) {
         const double ex = d[0] - group.mean[0], ey = d[1] - group.mean[1],
                      ez = d[2] - group.mean[2];
         deviation_[i] = std::sqrt(ex * ex + ey * ey + ez * ez);
+        group.largest_deviation_of_all = std::max(group.largest_deviation_of_all, deviation_[i]);
+        largest_h_ = std::max(largest_h_, h[i]);
+        if (wide_[i]) continue;
         group.largest_deviation = std::max(group.largest_deviation, deviation_[i]);
         group.smallest_h = std::min(group.smallest_h, h[i]);
+        ++group.narrow_members;
     }
 }
 
@@ -92,15 +150,19 @@ bool VerletList::covers(const Particles& particles, const Box& box) {
 #pragma omp parallel for reduction(&& : covered)
     for (std::size_t i = 0; i < count; ++i) {
         const Group& own = groups_[static_cast<std::size_t>(group_of(particles, i))];
+        const bool wide = wide_[i] != 0;
         double partner_bound = 0.0;
         for (const Group& other : groups_) {
-            if (other.members == 0 || other.smallest_h > h[i]) continue;
+            if (wide ? other.members == 0 : other.narrow_members == 0 || other.smallest_h > h[i])
+                continue;
             const double wx = own.mean[0] - other.mean[0], wy = own.mean[1] - other.mean[1],
                          wz = own.mean[2] - other.mean[2];
-            partner_bound = std::max(partner_bound, other.largest_deviation +
-                                                        std::sqrt(wx * wx + wy * wy + wz * wz));
+            partner_bound = std::max(
+                partner_bound, (wide ? other.largest_deviation_of_all : other.largest_deviation) +
+                                   std::sqrt(wx * wx + wy * wy + wz * wz));
         }
-        covered = covered && 2.0 * h[i] + deviation_[i] + partner_bound <= reach_[i];
+        const double support = wide ? 2.0 * std::max(h[i], largest_h_) : 2.0 * h[i];
+        covered = covered && support + deviation_[i] + partner_bound <= reach_[i];
     }
     return covered;
 }

@@ -1,22 +1,38 @@
 #pragma once
 // A neighbour list kept over several steps (a Verlet list with a skin). At its build it holds
 // every pair within max(R_i, R_j), R_i = 2 h_i + 2 skin max(h_i, mean h) (ListReach), so that
-// the smoothing-length solve
-// and the pair sums of later steps need no cell search while particles have moved, and
-// smoothing lengths have grown, by less than the skin allows. covers() checks that, with the
-// bound proved in verlet_list.cpp.
+// the smoothing-length solve and the pair sums of later steps need no cell search while
+// particles have moved, and smoothing lengths have grown, by less than the skin allows.
+// covers() checks that, with the bound proved in verlet_list.cpp.
+//
+// A few particles move much further than the rest (in a drag scene the gas streaming past the
+// clump, and stripped clump particles), and one of them alone used to end a list
+// (results/bench.md). So the fastest movers against their group's mean velocity at the build,
+// a wide_fraction of the particles, get a wide reach: 2 max(h_i, largest h) and
+// wide_budget_factor times their skin. They then vouch for every pair of their own, and the
+// others' bound leaves them out.
 #include "remora/core/active_set.hpp"
 #include "remora/core/box.hpp"
+#include "remora/core/list_reach.hpp"
 #include "remora/core/neighbours.hpp"
 #include "remora/core/particles.hpp"
 
+#include <array>
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace remora {
 
 class VerletList {
 public:
+    // Measured on the drag cells (results/bench.md): 1% at twice the skin halves their list
+    // builds; at 1x the skin the wide ones end the lists themselves, and 2% or 3x gain nothing
+    // more.
+    static constexpr double wide_fraction = 0.01;
+    static constexpr double wide_budget_factor = 2.0;
+
     // Records every pair within max(R_i, R_j) and the positions and reaches they were found
     // at. The grid must have been built from the same particles.
     void build(const Particles& particles, const Box& box, const CellGrid& grid, double skin);
@@ -48,16 +64,24 @@ private:
     // particles together, and only pairs across the groups see the full relative motion.
     struct Group {
         double mean[3] = {0.0, 0.0, 0.0};
-        double largest_deviation = 0.0; // max over members of |displacement - mean|
-        double smallest_h = 0.0;        // current smallest smoothing length among members
-        std::size_t members = 0;
+        // max over the members of narrow reach of |displacement - mean|, and their current
+        // smallest smoothing length
+        double largest_deviation = 0.0;
+        double smallest_h = 0.0;
+        double largest_deviation_of_all = 0.0; // wide members included
+        std::size_t members = 0, narrow_members = 0;
     };
     int group_of(const Particles& particles, std::size_t i) const;
     void measure_groups(const Particles& particles, const Box& box);
+    void choose_wide(const Particles& particles, const ListReach& reach);
 
     NeighbourList pairs_;
     std::vector<double> x0_, y0_, z0_; // positions at the build
     std::vector<double> reach_;        // R_i
+    std::vector<char> wide_;           // 1 where R_i is wide
+    std::vector<std::pair<double, std::uint32_t>> scores_; // work space of choose_wide(),
+    std::vector<std::array<double, 4>> mean_velocities_;   // kept so that it allocates nothing
+    double largest_h_ = 0.0;                               // at the last covers()
     std::vector<std::size_t> range_start_;  // each thread's first particle in a selection
     std::vector<std::uint64_t> range_kept_; // and how many pairs it kept
     std::vector<double> deviation_;         // |displacement_i - mean of its group|, per covers()

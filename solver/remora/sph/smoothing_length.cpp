@@ -243,7 +243,8 @@ SmoothingLengthStats solve_smoothing_lengths(Particles& particles, const Box& bo
     std::size_t first_failed = count; // the lowest failing index, for a reproducible message
     Failure failure = Failure::none;
     for_each_particle_with_candidates(
-        particles, box, grid, radius_of_cell, [&](std::uint32_t i, const CandidateBlock& block) {
+        particles, box, grid, nullptr, radius_of_cell,
+        [&](std::uint32_t i, const CandidateBlock& block) {
             if (!active.contains(i)) return;
             thread_local std::vector<double> distances, weights; // reused, never shrunk
             thread_local std::vector<std::uint32_t> indices;
