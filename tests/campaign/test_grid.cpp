@@ -328,9 +328,9 @@ TEST(Expand, SettingsPresetAppliesNamedGroupsAndPointerObjects) {
     EXPECT_EQ(points[2].scene["/gravity/type"_json_pointer], "clump");
     EXPECT_EQ(points[3].scene["/sph/neighbours"_json_pointer], 40);
     const std::string message = invalid_argument_message([] {
-        expand(study_presets(), resolved_drag_scene(), {{"settings", "settings", {"fastest"}}});
+        expand(study_presets(), resolved_drag_scene(), {{"settings", "settings", {"no_such_preset"}}});
     });
-    EXPECT_TRUE(contains(message, "fastest")) << message;
+    EXPECT_TRUE(contains(message, "no_such_preset")) << message;
     EXPECT_THROW(expand(study_presets(), resolved_drag_scene(), {{"settings", "settings", {3}}}),
                  std::invalid_argument);
 }
