@@ -5,8 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <numeric>
+#include <vector>
+
+#include <omp.h>
 
 namespace remora {
 namespace {
@@ -38,6 +43,29 @@ TEST(PairArray, AssignsAndCopiesAsAVector) {
     PairArray<double> large(std::size_t{1} << 20, 3.0); // 8 MB, every entry 3
     PairArray<double> moved = std::move(large);
     EXPECT_EQ(moved[123456], 3.0);
+}
+
+// A selection's closing-up move: on one thread and on two, for gaps smaller than the run
+// (several rounds), as large as it, and none, a run long enough for the parallel path and one
+// short enough for the serial copy. Each entry must land exactly where a memmove puts it.
+TEST(PairArray, MovingDownGivesMemmovesResult) {
+    const int threads = omp_get_max_threads();
+    const std::uint64_t count = std::uint64_t{1} << 19; // 2 MiB of uint32: the parallel path
+    for (const int team : {1, 2})
+        for (const std::uint64_t gap : {std::uint64_t{0}, std::uint64_t{1000}, count / 3, count})
+            for (const std::uint64_t moved : {count, std::uint64_t{5000}}) {
+                omp_set_num_threads(team);
+                PairArray<std::uint32_t> values(2 * count + 200);
+                std::iota(values.begin(), values.end(), 0u);
+                std::vector<std::uint32_t> expected(values.begin(), values.end());
+                const std::uint64_t to = 100, from = to + gap;
+                std::memmove(expected.data() + to, expected.data() + from,
+                             moved * sizeof(std::uint32_t));
+                move_pairs_down(values.data(), from, to, moved);
+                EXPECT_TRUE(std::equal(values.begin(), values.end(), expected.begin()))
+                    << team << " threads, gap " << gap << ", " << moved << " entries";
+            }
+    omp_set_num_threads(threads);
 }
 
 } // namespace

@@ -5,13 +5,16 @@
 //   so that the selection can size its output for every listed pair without a pass over it;
 // - asks for 2 MiB pages for arrays of megabytes: 4 KiB pages cost a fault each at the first
 //   touch and a TLB entry each after, 7% of a drag run (results/bench.md).
+#include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <new>
 #include <utility>
 #include <vector>
 
+#include <omp.h>
 #include <sys/mman.h>
 
 namespace remora {
@@ -47,5 +50,30 @@ template <class T> struct UninitialisedAllocator : std::allocator<T> {
 };
 // A pair array: one entry per listed pair.
 template <class T> using PairArray = std::vector<T, UninitialisedAllocator<T>>;
+
+// Moves data[from, from + count) down to data[to, to + count), to <= from, on every thread when
+// it is long: each round moves at most the gap, so that no thread writes where another has yet
+// to read. A selection's ranges are closed up this way; one thread moving them was the longest
+// wait of a two-thread step (results/bench.md).
+template <class T>
+void move_pairs_down(T* data, std::uint64_t from, std::uint64_t to, std::uint64_t count) {
+    constexpr std::uint64_t parallel_bytes = std::uint64_t{1} << 20;
+    const std::uint64_t gap = from - to;
+    if (gap == 0 || count == 0) return;
+    if (count * sizeof(T) < parallel_bytes) {
+        std::copy_n(data + from, count, data + to);
+        return;
+    }
+    for (std::uint64_t done = 0; done < count; done += gap) {
+        const std::uint64_t round = std::min(gap, count - done);
+#pragma omp parallel
+        {
+            const auto team = static_cast<std::uint64_t>(omp_get_num_threads());
+            const auto thread = static_cast<std::uint64_t>(omp_get_thread_num());
+            const std::uint64_t begin = round * thread / team, end = round * (thread + 1) / team;
+            std::copy_n(data + from + done + begin, end - begin, data + to + done + begin);
+        }
+    }
+}
 
 } // namespace remora

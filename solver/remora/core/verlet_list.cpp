@@ -217,8 +217,8 @@ void VerletList::select_interacting(const Particles& particles, const ActiveSet&
         if (first[thread] >= count) continue;
         const std::uint64_t from = pairs_.offsets[first[thread]];
         const std::uint64_t to = interacting.offsets[first[thread]];
-        std::copy_n(out_index + from, kept_count[thread], out_index + to);
-        std::copy_n(out_distance + from, kept_count[thread], out_distance + to);
+        move_pairs_down(out_index, from, to, kept_count[thread]);
+        move_pairs_down(out_distance, from, to, kept_count[thread]);
     }
     interacting.indices.resize(interacting.offsets[count]);
     interacting.distances.resize(interacting.offsets[count]);
