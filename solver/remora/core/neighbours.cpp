@@ -177,7 +177,7 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     list.gather_offsets.assign(count + 1, 0);
 
     // Gather pairs, r < R_i, and apart those with r >= R_j too (i is then only a scatter
-    // neighbour of j), into per-thread buffers in one pass. R rises with h.
+    // neighbour of j), into per-thread buffers in one pass.
     auto radius_of_cell = [&](std::size_t cell) {
         double largest = 0.0;
         for (std::uint32_t k = grid.cell_begin(cell); k < grid.cell_end(cell); ++k)

@@ -1,5 +1,7 @@
 #include "remora/core/verlet_list.hpp"
 
+#include "remora/core/list_reach.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -39,7 +41,7 @@ void VerletList::build(const Particles& particles, const Box& box, const CellGri
     reach_.resize(count);
     for (std::size_t i = 0; i < count; ++i)
         reach_[i] = reach.of(h[i]);
-    choose_wide(particles, reach);
+    choose_wide(particles, skin);
     for (std::size_t i = 0; i < count; ++i)
         if (wide_[i])
             reach_[i] =
@@ -57,12 +59,12 @@ int VerletList::group_of(const Particles& particles, std::size_t i) const {
     return particles.has(Field::phase) ? static_cast<int>(particles[Field::phase][i]) : 0;
 }
 
-void VerletList::choose_wide(const Particles& particles, const ListReach& reach) {
+void VerletList::choose_wide(const Particles& particles, double skin) {
     const std::size_t count = particles.size();
     wide_.assign(count, 0);
     const auto wide_count = static_cast<std::size_t>(wide_fraction * static_cast<double>(count));
     // Without velocities (a bare set of positions) there is no mover to foresee.
-    if (wide_count == 0 || !(reach.skin > 0.0) || !particles.has(Field::velocity_x)) return;
+    if (wide_count == 0 || !(skin > 0.0) || !particles.has(Field::velocity_x)) return;
     const double* v[3] = {particles.data(Field::velocity_x), particles.data(Field::velocity_y),
                           particles.data(Field::velocity_z)};
     const double* h = particles.data(Field::smoothing_length);
@@ -79,16 +81,15 @@ void VerletList::choose_wide(const Particles& particles, const ListReach& reach)
     for (auto& mean : mean_velocity)
         for (int a = 0; a < 3; ++a)
             mean[a] /= std::max(mean[3], 1.0);
-    // Speed against the group's mean, in units of the particle's own budget: who would use it
-    // up first.
+    // Speed against the group's mean, in units of the particle's own budget (its narrow reach
+    // beyond 2 h, reach_ as build() has it so far): who would use it up first.
     scores_.resize(count);
     for (std::size_t i = 0; i < count; ++i) {
         const auto& mean = mean_velocity[static_cast<std::size_t>(group_of(particles, i))];
         double squared = 0.0;
         for (int a = 0; a < 3; ++a)
             squared += (v[a][i] - mean[a]) * (v[a][i] - mean[a]);
-        scores_[i] = {std::sqrt(squared) / (reach.of(h[i]) - 2.0 * h[i]),
-                      static_cast<std::uint32_t>(i)};
+        scores_[i] = {std::sqrt(squared) / (reach_[i] - 2.0 * h[i]), static_cast<std::uint32_t>(i)};
     }
     // The wide_count largest (score, index): a set that does not depend on the sort's order.
     const auto nth = scores_.begin() + static_cast<std::ptrdiff_t>(wide_count);

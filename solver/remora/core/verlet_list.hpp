@@ -13,7 +13,6 @@
 // others' bound leaves them out.
 #include "remora/core/active_set.hpp"
 #include "remora/core/box.hpp"
-#include "remora/core/list_reach.hpp"
 #include "remora/core/neighbours.hpp"
 #include "remora/core/particles.hpp"
 
@@ -73,7 +72,7 @@ private:
     };
     int group_of(const Particles& particles, std::size_t i) const;
     void measure_groups(const Particles& particles, const Box& box);
-    void choose_wide(const Particles& particles, const ListReach& reach);
+    void choose_wide(const Particles& particles, double skin);
 
     NeighbourList pairs_;
     std::vector<double> x0_, y0_, z0_; // positions at the build
