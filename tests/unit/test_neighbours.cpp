@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <random>
 #include <set>
@@ -265,6 +266,31 @@ TEST(VerletReuse, FastMoversGetAWideReach) {
         EXPECT_EQ(verlet.covers(particles, box), movers_foreseen);
         if (movers_foreseen) expect_brute_force_pairs(particles, box, verlet);
     }
+}
+
+// The estimate that sizes a first build, against the pairs counted. Its cells hold about 13
+// particles here, and a particle's own cell counts it: an excess of about one in 13.
+TEST(CellGrid, ExpectedPairsMatchTheCountedOnes) {
+    const Box box{{1.0, 0.8, 1.0}, true};
+    const Particles particles = random_particles(3000, 0.05, 0.0, 61);
+    const std::vector<double> reach(particles.size(), 0.15);
+    CellGrid grid;
+    grid.build(particles, box, 0.15);
+    std::size_t counted = 0;
+    for (std::size_t i = 0; i < particles.size(); ++i)
+        for (std::size_t j = 0; j < particles.size(); ++j) {
+            double r_squared = 0.0;
+            int axis = 0;
+            for (const Field f : {Field::position_x, Field::position_y, Field::position_z}) {
+                const double d = box.separation(particles[f][i], particles[f][j], axis++);
+                r_squared += d * d;
+            }
+            counted += j != i && r_squared < reach[i] * reach[i];
+        }
+    const double ratio = grid.expected_pairs(reach) / static_cast<double>(counted);
+    std::printf("expected pairs / counted: %.3f\n", ratio);
+    EXPECT_GT(ratio, 0.95);
+    EXPECT_LT(ratio, 1.2);
 }
 
 } // namespace

@@ -4,7 +4,9 @@
 
 #include <omp.h>
 
+#include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace remora {
@@ -75,6 +77,19 @@ std::array<double, 3> CellGrid::cell_centre(std::size_t cell) const {
     for (int axis = 0; axis < 3; ++axis)
         centre[axis] = origin_[axis] + (static_cast<double>(index[axis]) + 0.5) * cell_size_[axis];
     return centre;
+}
+
+double CellGrid::expected_pairs(std::span<const double> reach) const {
+    const double cell_volume = cell_size_[0] * cell_size_[1] * cell_size_[2];
+    const double others = std::max(static_cast<double>(cell_of_.size()) - 1.0, 0.0);
+    double pairs = 0.0;
+    for (std::size_t i = 0; i < cell_of_.size(); ++i) {
+        const double number_density =
+            static_cast<double>(cell_end(cell_of_[i]) - cell_begin(cell_of_[i])) / cell_volume;
+        const double sphere = 4.0 / 3.0 * std::numbers::pi * std::pow(reach[i], 3);
+        pairs += std::min(sphere * number_density, others);
+    }
+    return pairs;
 }
 
 void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, std::size_t cell,
@@ -162,8 +177,12 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     // would allocate inside the step loop. Grown by half as much again, so that it is rare.
     // Reserved, not resized, so that the pages a thread never fills are never touched. The
     // buffers keep their size from build to build (thread_used counts what this build has
-    // written), so that each entry is zero-filled once, not once per particle.
-    const std::size_t room = list.indices.size();
+    // written), so that each entry is zero-filled once, not once per particle. A first build
+    // goes by the grid's estimate: grown from nothing, the buffers had been copied a dozen
+    // times over, and a first build took three times as long as a later one (results/bench.md).
+    const std::size_t room = list.indices.empty()
+                                 ? static_cast<std::size_t>(grid.expected_pairs(reach))
+                                 : list.indices.size();
     list.thread_used.assign(threads, {});
     list.thread_scatter_used.assign(threads, {});
     for (std::size_t t = 0; t < threads; ++t) {

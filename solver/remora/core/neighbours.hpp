@@ -46,6 +46,11 @@ public:
     }
     const Box& box() const { return box_; }
 
+    // About how many pairs lie within R_i of their particle i, summed over the particles:
+    // each reach sphere's volume times its cell's number density. It sizes a first build,
+    // which has no last build to go by.
+    double expected_pairs(std::span<const double> reach) const;
+
     // Calls visit(other) for every cell whose box comes within radius of this cell's box.
     template <class VisitCell>
     void for_each_cell_near_cell(std::size_t cell, double radius, VisitCell&& visit) const;
