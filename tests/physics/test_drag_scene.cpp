@@ -1,6 +1,7 @@
 // The drag experiment's pieces (issue 3), at reduced resolution so that each runs in seconds:
 // the glass, the constant-velocity forcing against momentum conservation, the isolated clump,
 // and hard cases that must run without numerical failure.
+#include "remora/files/sha256.hpp"
 #include "remora/ic/clump.hpp"
 #include "remora/ic/drag_scene.hpp"
 #include "remora/ic/glass.hpp"
@@ -17,6 +18,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 namespace remora {
 namespace {
@@ -57,6 +60,35 @@ TEST(Glass, CacheReturnsTheSameGlass) {
         EXPECT_EQ(made.positions[i], read.positions[i]);
     // Re-measured from a fresh h guess: agrees to the h iteration's tolerance (1e-6).
     EXPECT_NEAR(read.quality.density_scatter, made.quality.density_scatter, 1e-6);
+    std::filesystem::remove_all(directory);
+}
+
+// The first reading measures the quality and records it beside the glass; later readings take
+// the record, and a record that names other bytes than the glass file's is measured over.
+TEST(Glass, CachedQualityIsTheMeasuredOne) {
+    const auto directory = std::filesystem::temp_directory_path() / "remora-glass-quality-test";
+    std::filesystem::remove_all(directory);
+    GlassConfig config;
+    config.seed = 4;
+    cached_glass(500, config, 40, directory);
+    const std::filesystem::path glass_file = glass_cache_file(directory, 500, config, 40);
+    const std::filesystem::path record = glass_file.string() + ".quality.json";
+    EXPECT_FALSE(std::filesystem::exists(record));
+    const Glass measured = cached_glass(500, config, 40, directory);
+    ASSERT_TRUE(std::filesystem::exists(record));
+    const Glass recorded = cached_glass(500, config, 40, directory);
+    EXPECT_EQ(recorded.quality.density_scatter, measured.quality.density_scatter);
+    EXPECT_EQ(recorded.quality.neighbour_mean, measured.quality.neighbour_mean);
+    EXPECT_EQ(recorded.quality.neighbour_spread, measured.quality.neighbour_spread);
+    EXPECT_TRUE(recorded.quality.from_cache);
+
+    nlohmann::json forged = nlohmann::json::parse(std::ifstream(record));
+    EXPECT_EQ(forged["glass_sha256"], sha256_file_hex(glass_file));
+    forged["glass_sha256"] = std::string(64, '0');
+    forged["density_scatter"] = 0.5;
+    std::ofstream(record) << forged.dump();
+    const Glass remeasured = cached_glass(500, config, 40, directory);
+    EXPECT_EQ(remeasured.quality.density_scatter, measured.quality.density_scatter);
     std::filesystem::remove_all(directory);
 }
 

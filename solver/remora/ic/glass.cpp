@@ -1,15 +1,20 @@
 #include "remora/ic/glass.hpp"
 
+#include "remora/files/sha256.hpp"
 #include "remora/integrate/simulation.hpp"
 #include "remora/io/initial_conditions_file.hpp"
 #include "remora/io/progress.hpp"
 #include "remora/io/snapshot.hpp"
 #include "remora/measure/diagnostics.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <unistd.h>
@@ -59,6 +64,56 @@ GlassQuality measure_quality(const Particles& particles, long steps) {
         spread += std::pow(neighbours[i] - mean_neighbours, 2) / count;
     }
     return {std::sqrt(scatter), mean_neighbours, std::sqrt(spread), steps};
+}
+
+// A cached glass's quality, measured at its first reading and kept beside it, so that later
+// runs need not build a simulation to measure it again (a third of a 13 000-particle drag
+// run's set-up). The record names the glass file's SHA-256: a record for other bytes is not
+// used.
+fs::path quality_record_file(const fs::path& glass_file) {
+    return glass_file.string() + ".quality.json";
+}
+
+std::optional<GlassQuality> read_quality_record(const fs::path& glass_file,
+                                                const std::string& glass_sha256) {
+    std::ifstream in(quality_record_file(glass_file));
+    if (!in) return std::nullopt;
+    const nlohmann::json record = nlohmann::json::parse(in, nullptr, false);
+    const auto number = [&](const char* name) {
+        return record.is_object() && record.contains(name) && record[name].is_number();
+    };
+    if (!number("density_scatter") || !number("neighbour_mean") || !number("neighbour_spread") ||
+        record.value("glass_sha256", std::string{}) != glass_sha256)
+        return std::nullopt;
+    GlassQuality quality;
+    quality.density_scatter = record["density_scatter"].get<double>();
+    quality.neighbour_mean = record["neighbour_mean"].get<double>();
+    quality.neighbour_spread = record["neighbour_spread"].get<double>();
+    return quality;
+}
+
+// Written to a unique temporary file and renamed into place. A cache the run may not write to
+// keeps no record; the quality is then measured at every reading, as before.
+void write_quality_record(const fs::path& glass_file, const std::string& glass_sha256,
+                          const GlassQuality& quality) {
+    const nlohmann::json record = {{"glass_sha256", glass_sha256},
+                                   {"density_scatter", quality.density_scatter},
+                                   {"neighbour_mean", quality.neighbour_mean},
+                                   {"neighbour_spread", quality.neighbour_spread}};
+    const fs::path target = quality_record_file(glass_file);
+    const fs::path unique = target.string() + "." + std::to_string(getpid()) + ".partial";
+    {
+        std::ofstream out(unique);
+        out << record.dump() << "\n";
+        if (!out.flush()) {
+            std::error_code ignored;
+            fs::remove(unique, ignored);
+            return;
+        }
+    }
+    std::error_code failed;
+    fs::rename(unique, target, failed);
+    if (failed) fs::remove(unique, failed);
 }
 
 std::uint64_t fnv1a(const std::string& text) {
@@ -149,13 +204,19 @@ Glass cached_glass(long particles, const GlassConfig& config, double neighbours,
         for (std::size_t i = 0; i < stored.size(); ++i)
             glass.positions.push_back({stored[Field::position_x][i], stored[Field::position_y][i],
                                        stored[Field::position_z][i]});
-        // Measured again rather than trusted: one density evaluation, its h solved from the
-        // mean density's (the file's placeholder h = 1 is half the box: a search over every
-        // particle, which had been a sixth of a 13 000-particle drag run).
-        std::fill(stored[Field::smoothing_length].begin(), stored[Field::smoothing_length].end(),
-                  0.0);
-        const Simulation check(glass_relaxation_scene(neighbours), std::move(stored));
-        glass.quality = measure_quality(check.particles(), 0);
+        const std::string glass_sha256 = sha256_file_hex(file);
+        if (const auto recorded = read_quality_record(file, glass_sha256)) {
+            glass.quality = *recorded;
+        } else {
+            // Measured on the file rather than trusted from its making: one density
+            // evaluation, its h solved from the mean density's (the file's placeholder h = 1
+            // is half the box: a search over every particle).
+            std::fill(stored[Field::smoothing_length].begin(),
+                      stored[Field::smoothing_length].end(), 0.0);
+            const Simulation check(glass_relaxation_scene(neighbours), std::move(stored));
+            glass.quality = measure_quality(check.particles(), 0);
+            write_quality_record(file, glass_sha256, glass.quality);
+        }
         glass.quality.from_cache = true;
         return glass;
     }
