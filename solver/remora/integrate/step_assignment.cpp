@@ -28,7 +28,11 @@ StepAssignment::assign(TimeBins& bins, const ActiveSet& starting, const Neighbou
                        const Particles& particles, const Scene& scene, long step) {
     const TimestepCriteria criteria(particles, scene.integrator, scene.viscosity);
     const std::size_t count = particles.size();
-    new_bin_.resize(count);
+    // Every particle's bin as the limiter sees it: the new one of a starting particle, the
+    // current one of the rest. One array, so that the pair loops read it without a branch.
+    bin_now_.resize(count);
+    for (std::size_t j = 0; j < count; ++j)
+        bin_now_[j] = bins.bin(j);
     wake_.assign(count, 0);
     shortened_.clear();
     const int spread = bins.neighbour_bins();
@@ -37,34 +41,33 @@ StepAssignment::assign(TimeBins& bins, const ActiveSet& starting, const Neighbou
         const TimestepCriteria::Limit limit = criteria.of(i);
         if (limit.dt < scene.integrator.dt_min)
             report_too_short(particles, i, step, limit, "below dt_min =", scene.integrator.dt_min);
-        new_bin_[i] = bins.bin_for(limit.dt);
-        if (new_bin_[i] > bins.max_bin())
+        bin_now_[i] = bins.bin_for(limit.dt);
+        if (bin_now_[i] > bins.max_bin())
             report_too_short(particles, i, step, limit, "below the block's shortest step,",
                              bins.ticks_to_time(1));
     }
     // The limiter among the starting particles, to its fixed point: a raised bin may raise a
     // neighbour's in turn. Bins only rise, and not past max_bin, so the loop ends.
-    auto current_bin = [&](std::uint32_t j) {
-        return starting.contains(j) ? new_bin_[j] : bins.bin(j);
-    };
+    const int* __restrict bin_now = bin_now_.data();
+    const std::uint32_t* __restrict index = neighbours.indices.data();
     for (bool changed = true; changed;) {
         changed = false;
         for (std::size_t n = 0; n < starting.size(); ++n) {
             const std::uint32_t i = starting[n];
-            int bin = new_bin_[i];
+            int bin = bin_now[i];
             for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k)
-                bin = std::max(bin, current_bin(neighbours.indices[k]) - spread);
+                bin = std::max(bin, bin_now[index[k]] - spread);
             bin = bins.aligned(std::min(bin, bins.max_bin()));
-            changed = changed || bin != new_bin_[i];
-            new_bin_[i] = bin;
+            changed = changed || bin != bin_now_[i];
+            bin_now_[i] = bin;
         }
     }
     for (std::size_t n = 0; n < starting.size(); ++n) {
         const std::uint32_t i = starting[n];
-        bins.start_step(i, new_bin_[i]);
+        bins.start_step(i, bin_now_[i]);
         for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k) {
-            const std::uint32_t j = neighbours.indices[k];
-            if (!starting.contains(j)) wake_[j] = std::max(wake_[j], new_bin_[i] - spread);
+            const std::uint32_t j = index[k];
+            if (!starting.contains(j)) wake_[j] = std::max(wake_[j], bin_now_[i] - spread);
         }
     }
     for (std::size_t j = 0; j < count; ++j) {

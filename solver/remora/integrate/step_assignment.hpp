@@ -29,7 +29,7 @@ public:
                                          const Particles& particles, const Scene& scene, long step);
 
 private:
-    std::vector<int> new_bin_; // per particle, for those starting
+    std::vector<int> bin_now_; // per particle: the new bin if starting, else the current one
     std::vector<int> wake_;    // the lowest bin the limiter allows each neighbour, 0 otherwise
     std::vector<Shortened> shortened_;
 };

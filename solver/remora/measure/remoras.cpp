@@ -36,7 +36,8 @@ std::vector<RemoraRule> remora_rules(const RemoraRule& main) {
 
 RemoraTracker::RemoraTracker(std::uint64_t max_id, std::vector<RemoraRule> rules, double transient,
                              const OutputUnits& units)
-    : longest_trap_(max_id + 1, 0.0), transient_(transient), units_(units) {
+    : longest_trap_(max_id + 1, 0.0), last_seen_(max_id + 1, 0), transient_(transient),
+      units_(units) {
     for (const RemoraRule& rule : rules)
         counts_.push_back({rule, std::vector<double>(max_id + 1, 0.0)});
 }
@@ -56,18 +57,31 @@ long RemoraTracker::update(const Particles& particles, const Box& box, const Clu
         watch_radius = std::max(watch_radius, radius.back());
     }
     std::vector<long> remoras(counts_.size(), 0);
+    // Only a particle within the watch radius, which no rule's radius exceeds, can be trapped
+    // under any rule. The rest are skipped on their squared distance (with a margin far
+    // beyond hypot's rounding), and of them only those timed at the last update have a time
+    // to clear: a pass over a few particles, not over five trap times of every one.
+    ++updates_;
+    newly_timed_.clear();
+    const double skip_squared = watch_radius * watch_radius * (1.0 + 1e-9);
     for (std::size_t i = 0; i < particles.size(); ++i) {
         if (phase[i] == 1.0) continue;
         Vector3 offset;
         for (int a = 0; a < 3; ++a)
             offset[a] = box.separation(particles[position_fields[a]][i], clump.position[a], a);
+        if (offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2] > skip_squared)
+            continue;
         const double distance = std::hypot(offset[0], offset[1], offset[2]);
         const std::uint64_t id = ids[i];
+        bool timed = false;
         for (std::size_t k = 0; k < counts_.size(); ++k) {
             double& time = counts_[k].trapped_time[id];
             time = distance < radius[k] ? time + dt : 0.0;
             remoras[k] += time > dwell[k];
+            timed = timed || time != 0.0;
         }
+        last_seen_[id] = updates_;
+        if (timed) newly_timed_.push_back(id);
         longest_trap_[id] = std::max(longest_trap_[id], counts_.front().trapped_time[id]);
         if (distance < watch_radius) {
             Vector3 relative_velocity;
@@ -77,6 +91,11 @@ long RemoraTracker::update(const Particles& particles, const Box& box, const Clu
                                   counts_.front().trapped_time[id] > dwell.front()});
         }
     }
+    for (const std::uint64_t id : timed_)
+        if (last_seen_[id] != updates_)
+            for (RuleCount& count : counts_)
+                count.trapped_time[id] = 0.0;
+    timed_.swap(newly_timed_);
     const bool measured = clump.time >= transient_;
     if (measured) measured_time_ += dt;
     for (std::size_t k = 0; k < counts_.size(); ++k) {
@@ -153,9 +172,20 @@ void RadialDistribution::accumulate(const Particles& particles, const Box& box,
                                     const ClumpSample& clump) {
     const auto& phase = particles[Field::phase];
     long hot = 0;
+    // Beyond the last shell on the squared distance, with a margin far beyond hypot's rounding:
+    // most of the box, and no hypot for it.
+    const double outermost = static_cast<double>(counts_.size()) * shell_width_;
+    const double skip_squared = outermost * outermost * (1.0 + 1e-9);
     for (std::size_t i = 0; i < particles.size(); ++i) {
         if (phase[i] == 1.0) continue;
         ++hot;
+        double squared = 0.0;
+        for (int a = 0; a < 3; ++a) {
+            const double d =
+                box.separation(particles[position_fields[a]][i], clump.position[a], a);
+            squared += d * d;
+        }
+        if (squared > skip_squared) continue;
         const auto shell = static_cast<std::size_t>(
             distance_from(particles, box, i, clump.position) / shell_width_);
         if (shell < counts_.size()) counts_[shell] += 1.0;

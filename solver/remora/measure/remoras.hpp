@@ -66,6 +66,11 @@ private:
 
     std::vector<RuleCount> counts_;
     std::vector<double> longest_trap_; // by particle id, main rule
+    // The ids with a nonzero trapped time under some rule, and the update at which each id
+    // was last within the watch radius.
+    std::vector<std::uint64_t> timed_, newly_timed_;
+    std::vector<long> last_seen_;
+    long updates_ = 0;
     std::unordered_map<std::uint64_t, std::vector<PathPoint>> paths_;
     double transient_;
     OutputUnits units_;
