@@ -231,13 +231,41 @@ TEST(VerletReuse, ClumpMovingAsAWholeKeepsItsList) {
     EXPECT_FALSE(verlet.covers(particles, box));
 }
 
+// Particles 7, 7 + spacing, ...: count of them, moved by move along x from where they were at
+// the build.
+struct ChosenMove {
+    std::size_t count, spacing;
+    double move;
+};
+
+// A list built with the skin, then every particle moved by 0.012 at random and the chosen ones
+// instead as chosen says; the list's distances are measured anew.
+VerletList build_then_move(Particles& particles, const Box& box, double skin,
+                           const ChosenMove& chosen, std::uint64_t seed) {
+    CellGrid grid;
+    grid.build(particles, box, 1.5 * (1.0 + skin) * 0.05);
+    VerletList verlet;
+    verlet.build(particles, box, grid, skin);
+    const Particles at_build = particles;
+    displace(particles, box, 0.012, seed);
+    for (std::size_t n = 0; n < chosen.count; ++n) {
+        const std::size_t i = chosen.spacing * n + 7;
+        for (const Field f : {Field::position_x, Field::position_y, Field::position_z})
+            particles[f][i] = at_build[f][i];
+        particles[Field::position_x][i] =
+            box.wrap(at_build[Field::position_x][i] + chosen.move, 0);
+    }
+    measure_list_distances(particles, box, verlet);
+    return verlet;
+}
+
 // The fastest movers at the build, VerletList::wide_fraction of the particles, get a wide
 // reach (verlet_list.hpp). They move by 0.02 and the rest by 0.012, and the list is kept and
 // gives the brute-force pairs. Against a narrow skin of 2 x 0.3 x max(h, mean h), 0.03 to
 // 0.036, a mover's deviation counted twice (0.04) would end the list, and so would a narrow
 // particle's bound if it counted the movers' (0.012 + 0.02); a wide skin is twice the narrow
-// one. When every particle has the same velocity the build cannot tell the movers, and the
-// same moves are refused.
+// one or more. When every particle has the same velocity the build cannot tell the movers, and
+// the same moves are refused.
 TEST(VerletReuse, FastMoversGetAWideReach) {
     const Box box{{1.0, 0.8, 1.0}, true};
     const double skin = 0.3, move = 0.02;
@@ -247,22 +275,11 @@ TEST(VerletReuse, FastMoversGetAWideReach) {
             particles.enable(f);
         const auto movers = static_cast<std::size_t>(VerletList::wide_fraction * 1500);
         ASSERT_GT(movers, 0u);
+        const std::size_t spacing = 1500 / movers;
         auto& vx = particles[Field::velocity_x];
         for (std::size_t n = 0; n < movers; ++n)
-            vx[100 * n + 7] = movers_foreseen ? 1.0 : 0.0;
-        CellGrid grid;
-        grid.build(particles, box, 1.5 * (1.0 + skin) * 0.05);
-        VerletList verlet;
-        verlet.build(particles, box, grid, skin);
-        const Particles at_build = particles;
-        displace(particles, box, 0.012, 47);
-        for (std::size_t n = 0; n < movers; ++n) {
-            const std::size_t i = 100 * n + 7;
-            for (const Field f : {Field::position_x, Field::position_y, Field::position_z})
-                particles[f][i] = at_build[f][i];
-            particles[Field::position_x][i] = box.wrap(at_build[Field::position_x][i] + move, 0);
-        }
-        measure_list_distances(particles, box, verlet);
+            vx[spacing * n + 7] = movers_foreseen ? 1.0 : 0.0;
+        VerletList verlet = build_then_move(particles, box, skin, {movers, spacing, move}, 47);
         EXPECT_EQ(verlet.covers(particles, box), movers_foreseen);
         if (movers_foreseen) expect_brute_force_pairs(particles, box, verlet);
     }
@@ -291,6 +308,29 @@ TEST(CellGrid, ExpectedPairsMatchTheCountedOnes) {
     std::printf("expected pairs / counted: %.3f\n", ratio);
     EXPECT_GT(ratio, 0.95);
     EXPECT_LT(ratio, 1.2);
+}
+
+// A small group moving as a whole through a large one at rest is wide (verlet_list.hpp): its
+// speed against the mean of all ranks it first. The large group moves by 0.012 at random and
+// the small one by 0.04 along x, beyond the narrow skin of 2 x 0.3 x max(h, mean h), 0.03 to
+// 0.036, that the large group's bound would need for the small one's motion, and within the
+// wide one. The list is kept and gives the brute-force pairs. Without the group's speed in the
+// ranking the small group stays narrow and the move is refused.
+TEST(VerletReuse, GroupMovingThroughAnotherIsWide) {
+    const Box box{{1.0, 0.8, 1.0}, true};
+    const double skin = 0.3, move = 0.04;
+    Particles particles = random_particles(1500, 0.05, 0.2, 53);
+    for (const Field f : {Field::velocity_x, Field::velocity_y, Field::velocity_z, Field::phase})
+        particles.enable(f);
+    const std::size_t members = 15, spacing = 100;
+    ASSERT_LE(members, static_cast<std::size_t>(VerletList::wide_fraction * 1500));
+    for (std::size_t n = 0; n < members; ++n) {
+        particles[Field::phase][spacing * n + 7] = 1.0;
+        particles[Field::velocity_x][spacing * n + 7] = 1.0;
+    }
+    VerletList verlet = build_then_move(particles, box, skin, {members, spacing, move}, 59);
+    ASSERT_TRUE(verlet.covers(particles, box));
+    expect_brute_force_pairs(particles, box, verlet);
 }
 
 } // namespace

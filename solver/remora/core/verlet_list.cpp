@@ -78,18 +78,36 @@ void VerletList::choose_wide(const Particles& particles, double skin) {
             mean_velocity[g][a] += v[a][i];
         mean_velocity[g][3] += 1.0;
     }
+    // The mean velocity of all, from the groups' sums.
+    std::array<double, 3> overall{};
+    for (const auto& sums : mean_velocity)
+        for (int a = 0; a < 3; ++a)
+            overall[a] += sums[a] / static_cast<double>(count);
     for (auto& mean : mean_velocity)
         for (int a = 0; a < 3; ++a)
             mean[a] /= std::max(mean[3], 1.0);
-    // Speed against the group's mean, in units of the particle's own budget (its narrow reach
-    // beyond 2 h, reach_ as build() has it so far): who would use it up first.
+    // Each group's speed against the mean of all: a small group moving through a large one
+    // (a clump through its medium) puts that speed into the bound of every narrow particle
+    // of the large one, whose partners it may be, unless the small group is wide itself.
+    group_speeds_.assign(mean_velocity.size(), 0.0);
+    for (std::size_t g = 0; g < mean_velocity.size(); ++g) {
+        double squared = 0.0;
+        for (int a = 0; a < 3; ++a)
+            squared += (mean_velocity[g][a] - overall[a]) * (mean_velocity[g][a] - overall[a]);
+        group_speeds_[g] = std::sqrt(squared);
+    }
+    // The larger of the speed against the group's mean and the group's against all, in units
+    // of the particle's own budget (its narrow reach beyond 2 h, reach_ as build() has it so
+    // far): who would use it up first.
     scores_.resize(count);
     for (std::size_t i = 0; i < count; ++i) {
-        const auto& mean = mean_velocity[static_cast<std::size_t>(group_of(particles, i))];
+        const auto g = static_cast<std::size_t>(group_of(particles, i));
+        const auto& mean = mean_velocity[g];
         double squared = 0.0;
         for (int a = 0; a < 3; ++a)
             squared += (v[a][i] - mean[a]) * (v[a][i] - mean[a]);
-        scores_[i] = {std::sqrt(squared) / (reach_[i] - 2.0 * h[i]), static_cast<std::uint32_t>(i)};
+        scores_[i] = {std::max(std::sqrt(squared), group_speeds_[g]) / (reach_[i] - 2.0 * h[i]),
+                      static_cast<std::uint32_t>(i)};
     }
     // The wide_count largest (score, index): a set that does not depend on the sort's order.
     const auto nth = scores_.begin() + static_cast<std::ptrdiff_t>(wide_count);

@@ -7,10 +7,12 @@
 //
 // A few particles move much further than the rest (in a drag scene the gas streaming past the
 // clump, and stripped clump particles), and one of them alone used to end a list
-// (results/bench.md). So the fastest movers against their group's mean velocity at the build,
-// a wide_fraction of the particles, get a wide reach: 2 max(h_i, largest h) and
-// wide_budget_factor times their skin. They then vouch for every pair of their own, and the
-// others' bound leaves them out.
+// (results/bench.md). So the fastest movers at the build, a wide_fraction of the particles, get
+// a wide reach: 2 max(h_i, largest h) and wide_budget_factor times their skin. They then vouch
+// for every pair of their own, and the others' bound leaves them out. A particle's speed here
+// is the larger of its speed against its group's mean velocity and its group's against the
+// mean of all: a clump moving through its medium as a whole is wide, so that its motion no
+// longer enters the bound of every particle of the medium.
 #include "remora/core/active_set.hpp"
 #include "remora/core/box.hpp"
 #include "remora/core/neighbours.hpp"
@@ -26,11 +28,11 @@ namespace remora {
 
 class VerletList {
 public:
-    // Measured on the drag cells (results/bench.md): 1% at twice the skin halves their list
-    // builds; at 1x the skin the wide ones end the lists themselves, and 2% or 3x gain nothing
-    // more.
-    static constexpr double wide_fraction = 0.01;
-    static constexpr double wide_budget_factor = 2.0;
+    // Measured on the drag cells (results/bench.md): with the clump wide, 2% at three times
+    // the skin takes the Mach 1 cell from 24 list builds to 14 and the Mach 2 cell from 48 to
+    // 26, where 1% at twice the skin gave 20 and 38.
+    static constexpr double wide_fraction = 0.02;
+    static constexpr double wide_budget_factor = 3.0;
 
     // Records every pair within max(R_i, R_j) and the positions and reaches they were found
     // at. The grid must have been built from the same particles.
@@ -78,6 +80,7 @@ private:
     std::vector<double> x0_, y0_, z0_; // positions at the build
     std::vector<double> reach_;        // R_i
     std::vector<char> wide_;           // 1 where R_i is wide
+    std::vector<double> group_speeds_; // work space of choose_wide()
     std::vector<std::pair<double, std::uint32_t>> scores_; // work space of choose_wide(),
     std::vector<std::array<double, 4>> mean_velocities_;   // kept so that it allocates nothing
     double largest_h_ = 0.0;                               // at the last covers()
