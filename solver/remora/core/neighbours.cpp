@@ -186,8 +186,8 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     list.thread_used.assign(threads, {});
     list.thread_scatter_used.assign(threads, {});
     for (std::size_t t = 0; t < threads; ++t) {
-        list.thread_indices[t].items.reserve(room + room / 2);
-        list.thread_distances[t].items.reserve(room + room / 2);
+        reserve_for_rewrite(list.thread_indices[t].items, room + room / 2);
+        reserve_for_rewrite(list.thread_distances[t].items, room + room / 2);
     }
     list.gather_thread.resize(count);
     list.gather_start.resize(count);
@@ -250,8 +250,8 @@ void build_neighbour_list(const Particles& particles, const Box& box, const Cell
     }
     for (std::size_t i = 0; i < count; ++i)
         list.offsets[i + 1] += list.offsets[i];
-    list.indices.resize(list.offsets[count]);
-    list.distances.resize(list.offsets[count]);
+    resize_for_rewrite(list.indices, list.offsets[count]);
+    resize_for_rewrite(list.distances, list.offsets[count]);
     list.cursor.resize(count);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < count; ++i) {

@@ -51,6 +51,22 @@ template <class T> struct UninitialisedAllocator : std::allocator<T> {
 // A pair array: one entry per listed pair.
 template <class T> using PairArray = std::vector<T, UninitialisedAllocator<T>>;
 
+// Room for size entries in a pair array whose entries are all about to be rewritten: when it
+// must grow, the old ones are dropped rather than moved. Moved, they had been touched on fresh
+// pages, at a page fault each: a fifth of a small drag run's faults (results/bench.md).
+template <class T> void reserve_for_rewrite(PairArray<T>& array, std::size_t size) {
+    if (array.capacity() >= size) return;
+    array.clear();
+    array.reserve(size);
+}
+
+// The same, sized to size, and grown by half as much again, so that a list a little longer than
+// the last does not grow it again.
+template <class T> void resize_for_rewrite(PairArray<T>& array, std::size_t size) {
+    if (array.capacity() < size) reserve_for_rewrite(array, size + size / 2);
+    array.resize(size);
+}
+
 // Moves data[from, from + count) down to data[to, to + count), to <= from, on every thread when
 // it is long: each round moves at most the gap, so that no thread writes where another has yet
 // to read. A selection's ranges are closed up this way; one thread moving them was the longest

@@ -199,8 +199,8 @@ void VerletList::select_interacting(const Particles& particles, const ActiveSet&
     // of a contiguous range of particles, written from where the range's listed pairs start,
     // so that the ranges cannot overlap, then moved down to follow one another in particle
     // order whatever the thread count. One thread moves nothing.
-    interacting.indices.resize(pairs_.indices.size());
-    interacting.distances.resize(pairs_.indices.size());
+    resize_for_rewrite(interacting.indices, pairs_.indices.size());
+    resize_for_rewrite(interacting.distances, pairs_.indices.size());
     std::uint32_t* __restrict out_index = interacting.indices.data();
     double* __restrict out_distance = interacting.distances.data();
     std::vector<std::size_t>& first = range_start_;
