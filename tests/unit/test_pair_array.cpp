@@ -68,5 +68,23 @@ TEST(PairArray, MovingDownGivesMemmovesResult) {
     omp_set_num_threads(threads);
 }
 
+// A pair array sized for a rewrite keeps its storage while the new size fits, and when it
+// must grow takes half as much again, so that a slightly longer list does not grow it again.
+TEST(PairArray, ResizedForARewriteGrowsByHalfAndThenStays) {
+    PairArray<double> values;
+    resize_for_rewrite(values, 1000);
+    EXPECT_EQ(values.size(), 1000u);
+    EXPECT_GE(values.capacity(), 1500u);
+    const double* storage = values.data();
+    resize_for_rewrite(values, 1400);
+    EXPECT_EQ(values.size(), 1400u);
+    EXPECT_EQ(values.data(), storage);
+    reserve_for_rewrite(values, 1200);
+    EXPECT_EQ(values.data(), storage);
+    reserve_for_rewrite(values, 4000);
+    EXPECT_GE(values.capacity(), 4000u);
+    EXPECT_TRUE(values.empty()); // the old entries dropped, not moved
+}
+
 } // namespace
 } // namespace remora
