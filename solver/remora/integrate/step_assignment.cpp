@@ -47,29 +47,48 @@ StepAssignment::assign(TimeBins& bins, const ActiveSet& starting, const Neighbou
                              bins.ticks_to_time(1));
     }
     // The limiter among the starting particles, to its fixed point: a raised bin may raise a
-    // neighbour's in turn. Bins only rise, and not past max_bin, so the loop ends.
+    // neighbour's in turn. Each update only raises a bin, and not past max_bin, so any order
+    // that updates again every starting neighbour of a raised particle ends at the same fixed
+    // point: one pass over all, then over the neighbours of those raised (interacting pairs
+    // are listed from both sides). The wakes ride along: a particle's last update is at its
+    // final bin, and bins only rise, so the largest wake it asks for is the final bin's.
     const int* __restrict bin_now = bin_now_.data();
     const std::uint32_t* __restrict index = neighbours.indices.data();
-    for (bool changed = true; changed;) {
-        changed = false;
-        for (std::size_t n = 0; n < starting.size(); ++n) {
-            const std::uint32_t i = starting[n];
-            int bin = bin_now[i];
-            for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k)
-                bin = std::max(bin, bin_now[index[k]] - spread);
-            bin = bins.aligned(std::min(bin, bins.max_bin()));
-            changed = changed || bin != bin_now_[i];
-            bin_now_[i] = bin;
-        }
-    }
-    for (std::size_t n = 0; n < starting.size(); ++n) {
-        const std::uint32_t i = starting[n];
-        bins.start_step(i, bin_now_[i]);
+    auto update = [&](std::uint32_t i) {
+        int bin = bin_now[i];
+        for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k)
+            bin = std::max(bin, bin_now[index[k]] - spread);
+        bin = bins.aligned(std::min(bin, bins.max_bin()));
+        const bool raised = bin != bin_now_[i];
+        bin_now_[i] = bin;
         for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k) {
             const std::uint32_t j = index[k];
-            if (!starting.contains(j)) wake_[j] = std::max(wake_[j], bin_now_[i] - spread);
+            if (!starting.contains(j)) wake_[j] = std::max(wake_[j], bin - spread);
+        }
+        if (raised) raised_.push_back(i);
+    };
+    raised_.clear();
+    for (std::size_t n = 0; n < starting.size(); ++n)
+        update(starting[n]);
+    queued_.resize(count); // all 0 between calls: each entry is cleared as it is taken
+    while (!raised_.empty()) {
+        again_.clear();
+        for (const std::uint32_t i : raised_)
+            for (std::uint64_t k = neighbours.offsets[i]; k < neighbours.offsets[i + 1]; ++k) {
+                const std::uint32_t j = index[k];
+                if (starting.contains(j) && !queued_[j]) {
+                    queued_[j] = 1;
+                    again_.push_back(j);
+                }
+            }
+        raised_.clear();
+        for (const std::uint32_t j : again_) {
+            queued_[j] = 0;
+            update(j);
         }
     }
+    for (std::size_t n = 0; n < starting.size(); ++n)
+        bins.start_step(starting[n], bin_now_[starting[n]]);
     for (std::size_t j = 0; j < count; ++j) {
         if (wake_[j] <= bins.bin(j)) continue;
         const double former_length = bins.step_length(j);

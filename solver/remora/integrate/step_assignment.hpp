@@ -31,6 +31,8 @@ public:
 private:
     std::vector<int> bin_now_; // per particle: the new bin if starting, else the current one
     std::vector<int> wake_;    // the lowest bin the limiter allows each neighbour, 0 otherwise
+    std::vector<std::uint32_t> raised_, again_; // the limiter's work lists
+    std::vector<char> queued_;                  // 1 while a particle is in again_
     std::vector<Shortened> shortened_;
 };
 
