@@ -138,6 +138,22 @@ TEST(StepAssignment, LimiterGradesBinsAlongTheRow) {
         EXPECT_EQ(bins.bin(i), expected[i]) << "particle " << i;
 }
 
+// The short limit at the row's far end: each raise reaches particles the pass has already
+// left behind, so the limiter must come back to them.
+TEST(StepAssignment, LimiterGradesBinsBackAlongTheRow) {
+    Row row;
+    row.particles[Field::sound_speed][0] = 1.0;
+    row.particles[Field::sound_speed][Row::count - 1] = 64.0;
+    TimeBins bins(Row::count, 8, 2);
+    bins.start_block(1.0);
+    StepAssignment assignment;
+    assignment.assign(bins, ActiveSet::all(Row::count), row.neighbours, row.particles, row.scene,
+                      0);
+    const int expected[Row::count] = {0, 0, 0, 0, 0, 2, 4, 6};
+    for (std::size_t i = 0; i < Row::count; ++i)
+        EXPECT_EQ(bins.bin(i), expected[i]) << "particle " << i;
+}
+
 TEST(StepAssignment, AParticleStartingAShortStepWakesItsNeighbours) {
     Row row;
     row.particles[Field::sound_speed][0] = 1.0; // every particle in bin 0 at first
