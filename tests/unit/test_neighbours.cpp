@@ -252,8 +252,7 @@ VerletList build_then_move(Particles& particles, const Box& box, double skin,
         const std::size_t i = chosen.spacing * n + 7;
         for (const Field f : {Field::position_x, Field::position_y, Field::position_z})
             particles[f][i] = at_build[f][i];
-        particles[Field::position_x][i] =
-            box.wrap(at_build[Field::position_x][i] + chosen.move, 0);
+        particles[Field::position_x][i] = box.wrap(at_build[Field::position_x][i] + chosen.move, 0);
     }
     measure_list_distances(particles, box, verlet);
     return verlet;

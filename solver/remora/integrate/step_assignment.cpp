@@ -52,7 +52,7 @@ StepAssignment::assign(TimeBins& bins, const ActiveSet& starting, const Neighbou
     // point: one pass over all, then over the neighbours of those raised (interacting pairs
     // are listed from both sides). The wakes ride along: a particle's last update is at its
     // final bin, and bins only rise, so the largest wake it asks for is the final bin's.
-    const int* __restrict bin_now = bin_now_.data();
+    const int* bin_now = bin_now_.data(); // not restrict: update() writes through bin_now_
     const std::uint32_t* __restrict index = neighbours.indices.data();
     auto update = [&](std::uint32_t i) {
         int bin = bin_now[i];

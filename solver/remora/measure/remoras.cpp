@@ -181,8 +181,7 @@ void RadialDistribution::accumulate(const Particles& particles, const Box& box,
         ++hot;
         double squared = 0.0;
         for (int a = 0; a < 3; ++a) {
-            const double d =
-                box.separation(particles[position_fields[a]][i], clump.position[a], a);
+            const double d = box.separation(particles[position_fields[a]][i], clump.position[a], a);
             squared += d * d;
         }
         if (squared > skip_squared) continue;
