@@ -5,9 +5,10 @@
 // the one-by-one form, and the test holds trivially.
 #include "remora/sph/neighbour_pack.hpp"
 
+#include "support/same_bits.hpp"
+
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -16,9 +17,7 @@
 namespace remora {
 namespace {
 
-bool same_bits(double a, double b) {
-    return std::memcmp(&a, &b, sizeof a) == 0;
-}
+using remora::testing::same_bits;
 
 // count records in [-0.1, 1.1)^3 (some beyond a unit box, for the images), each field drawn
 // apart, a few of them on a threshold, a signed zero or NaN.
@@ -55,7 +54,7 @@ const std::pair<Column, const char*> packed_columns[] = {
     {&PackedNeighbours::viscosity_factor, "viscosity_factor"},
 };
 
-class NeighbourPack : public testing::TestWithParam<bool> {};
+class NeighbourPack : public ::testing::TestWithParam<bool> {};
 
 TEST_P(NeighbourPack, LanesGiveTheLoopsBits) {
     const Box box{{1.0, 1.0, 1.0}, GetParam()};
@@ -77,8 +76,8 @@ TEST_P(NeighbourPack, LanesGiveTheLoopsBits) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(PeriodicAndOpen, NeighbourPack, testing::Bool(),
-                         [](const testing::TestParamInfo<bool>& info) {
+INSTANTIATE_TEST_SUITE_P(PeriodicAndOpen, NeighbourPack, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& info) {
                              return info.param ? "periodic" : "open";
                          });
 

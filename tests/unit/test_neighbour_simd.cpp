@@ -5,9 +5,10 @@
 // dispatchers are the one-by-one forms, and the tests hold trivially.
 #include "remora/core/neighbour_simd.hpp"
 
+#include "support/same_bits.hpp"
+
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -15,9 +16,7 @@
 namespace remora {
 namespace {
 
-bool same_bits(double a, double b) {
-    return std::memcmp(&a, &b, sizeof a) == 0;
-}
+using remora::testing::same_bits;
 
 struct Columns {
     std::vector<std::uint32_t> index;
@@ -53,7 +52,7 @@ Box box_of(bool periodic) {
     return {{1.0, 1.0, 1.0}, periodic};
 }
 
-class NeighbourSimd : public testing::TestWithParam<bool> {};
+class NeighbourSimd : public ::testing::TestWithParam<bool> {};
 
 TEST_P(NeighbourSimd, GatherNearBoxKeepsWhatTheLoopKeeps) {
     const Box box = box_of(GetParam());
@@ -161,8 +160,8 @@ TEST_P(NeighbourSimd, DistancesFromParticleGiveTheLoopsBits) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(PeriodicAndOpen, NeighbourSimd, testing::Bool(),
-                         [](const testing::TestParamInfo<bool>& info) {
+INSTANTIATE_TEST_SUITE_P(PeriodicAndOpen, NeighbourSimd, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& info) {
                              return info.param ? "periodic" : "open";
                          });
 

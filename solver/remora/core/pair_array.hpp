@@ -53,7 +53,8 @@ template <class T> using PairArray = std::vector<T, UninitialisedAllocator<T>>;
 
 // Room for size entries in a pair array whose entries are all about to be rewritten: when it
 // must grow, the old ones are dropped rather than moved. Moved, they had been touched on fresh
-// pages, at a page fault each: a fifth of a small drag run's faults (results/bench.md).
+// pages: the fastest preset's Mach 1 run faulted in 65 huge pages, and faults in 39 without
+// the moves (results/bench.md).
 template <class T> void reserve_for_rewrite(PairArray<T>& array, std::size_t size) {
     if (array.capacity() >= size) return;
     array.clear();
