@@ -2,7 +2,7 @@
 // list sizes, ranks and guesses (good, off by more than the band, far off), with and without
 // weights, with ties: it must give the same element, bit for bit, or nothing exactly when too
 // few are counted. The ties of the 1000-distance lists put dozens in the band, past the
-// insertion sort's reach (rank_selection.cpp), so that both of its selections are checked.
+// small band's count of ranks (rank_selection.cpp), so that both of its selections are checked.
 #include "remora/sph/rank_selection.hpp"
 
 #include <gtest/gtest.h>

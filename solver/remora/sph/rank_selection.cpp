@@ -23,8 +23,10 @@ std::optional<double> select_among_all(std::span<const double> distances,
 }
 
 // The (position + 1)-th smallest of the band. The band holds about four values (the drag
-// scenes' mean), where an insertion sort costs a fifth of std::nth_element's set-up; both
-// return the same value.
+// scenes' mean). Each value's rank among them is counted, ties broken by place, and the value
+// of the rank wanted taken: no branch on the data, where an insertion sort branched on every
+// comparison of values in no order, and took 4% of the stirred box's step more
+// (results/bench.md). The same value as std::nth_element's.
 double nth_of_band(std::span<double> band, std::size_t position) {
     constexpr std::size_t small_band = 16;
     if (band.size() > small_band) {
@@ -32,14 +34,15 @@ double nth_of_band(std::span<double> band, std::size_t position) {
         std::nth_element(band.begin(), nth, band.end());
         return *nth;
     }
-    for (std::size_t k = 1; k < band.size(); ++k) {
-        const double value = band[k];
-        std::size_t slot = k;
-        for (; slot > 0 && band[slot - 1] > value; --slot)
-            band[slot] = band[slot - 1];
-        band[slot] = value;
+    const double* __restrict value = band.data();
+    double found = 0.0;
+    for (std::size_t a = 0; a < band.size(); ++a) {
+        std::size_t rank = 0;
+        for (std::size_t b = 0; b < band.size(); ++b)
+            rank += (value[b] < value[a]) | ((value[b] == value[a]) & (b < a));
+        found = rank == position ? value[a] : found;
     }
-    return band[position];
+    return found;
 }
 
 } // namespace
