@@ -3,6 +3,13 @@
 // recomputes. With global steps that is every particle; with individual steps (time_bins.hpp)
 // only those whose step ends at this sub-step. The others keep the values of their last step's
 // end, and their neighbours read them.
+//
+// The loops over the active particles (the h solve, the density sums, the forces) split them
+// among the threads by schedule(static): each thread takes the same contiguous range in every
+// loop, as do the passes that fill the particle records, so that a thread mostly reads what it
+// wrote itself. With dynamic schedules a thread read ranges the other had just written; two
+// threads took 30.5-31.4 ms a step in the stirred box at 64 000/48, against 25.6-26.7 ms
+// (results/bench.md). The particles of a range cost about the same, so the split stays even.
 #include <cstddef>
 #include <cstdint>
 #include <vector>

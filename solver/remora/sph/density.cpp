@@ -20,7 +20,7 @@ void sum_density_over(Particles& particles, const NeighbourList& neighbours,
     double* density = particles.data(Field::density);
     double* neighbour_count = particles.data(Field::neighbour_count);
     const std::size_t count = active.size();
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(static)
     for (std::size_t n = 0; n < count; ++n) {
         const std::size_t i = active[n];
         double sum = mass[i] * Form::kernel(0.0, h[i], h[i]);
@@ -55,7 +55,7 @@ void sum_density<GatherKernel>(Particles& particles, const NeighbourList& neighb
     const double* __restrict distance = neighbours.distances.data();
     const std::uint32_t* __restrict index = neighbours.indices.data();
     const std::size_t count = active.size();
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(static)
     for (std::size_t n = 0; n < count; ++n) {
         const std::size_t i = active[n];
         const double inverse_h = 1.0 / h[i];
@@ -90,7 +90,7 @@ void sum_energy_density(Particles& particles, const NeighbourList& neighbours,
     const double* u = particles.data(Field::internal_energy);
     double* energy_density = particles.data(Field::energy_density);
     const std::size_t count = active.size();
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(static)
     for (std::size_t n = 0; n < count; ++n) {
         const std::size_t i = active[n];
         double sum = mass[i] * u[i] * Form::kernel(0.0, h[i], h[i]);
@@ -137,7 +137,7 @@ void compute_grad_h_factors(Particles& particles, const NeighbourList& neighbour
     double* factor = particles.data(Field::grad_h_factor);
     const bool by_mass = sph.smoothing_length_rule == SmoothingLengthRule::mass;
     const std::size_t count = active.size();
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(static)
     for (std::size_t n = 0; n < count; ++n) {
         const std::size_t i = active[n];
         // A particle at the floor keeps its h whatever the density does: f_i = 1.
@@ -216,7 +216,7 @@ void compute_velocity_derivatives(Particles& particles, const Box& box,
     double* divergence = particles.data(Field::velocity_divergence);
     double* curl = particles.data(Field::velocity_curl);
     const std::size_t count = active.size();
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(static)
     for (std::size_t n = 0; n < count; ++n) {
         const std::size_t i = active[n];
         double div = 0.0, curl_x = 0.0, curl_y = 0.0, curl_z = 0.0;

@@ -118,7 +118,7 @@ template <class Forces>
 std::uint64_t for_each_active(const ActiveSet& active, const Forces& forces) {
     std::uint64_t interactions = 0;
     const std::size_t count = active.size();
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : interactions)
+#pragma omp parallel for schedule(static) reduction(+ : interactions)
     for (std::size_t n = 0; n < count; ++n)
         interactions += forces(active[n]);
     return interactions;

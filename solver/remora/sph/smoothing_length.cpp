@@ -303,7 +303,7 @@ bool solve_smoothing_lengths_in_list(Particles& particles, const Box& box, const
     constexpr std::size_t block = 16;
     const std::size_t blocks = (count + block - 1) / block;
     bool solved = true;
-#pragma omp parallel for schedule(dynamic, 16) reduction(&& : solved)
+#pragma omp parallel for schedule(static) reduction(&& : solved)
     for (std::size_t b = 0; b < blocks; ++b) {
         const std::size_t first = b * block, last = std::min(first + block, count);
         if (!distances_current)
