@@ -1,6 +1,7 @@
 // The step loop: reusing Verlet lists changes a run only by the rounding of another summation
 // order, and once its buffers are sized a step allocates nothing.
 #include "remora/integrate/simulation.hpp"
+#include "support/same_bits.hpp"
 #include "support/scenes.hpp"
 
 #include <gtest/gtest.h>
@@ -36,6 +37,8 @@ std::atomic<long> allocations{0};
 
 namespace remora {
 namespace {
+
+using remora::testing::same_bits;
 
 // h converged to round-off, so that both runs find the same h whatever their starting points
 // (at the default 1e-6 on the count, the two solves stop one Newton step apart now and then,
@@ -96,6 +99,52 @@ TEST(StepLoop, CellSizeChangesOnlyTheSummationOrder) {
     }
     EXPECT_EQ(small_cells.pair_interactions(), large_cells.pair_interactions());
     EXPECT_LT(largest_displacement(small_cells, large_cells), 1e-13);
+}
+
+// The random box with a second phase: the slab 0.55 <= x < 0.75 streams through the rest at
+// about Mach 1.5, so that the list checks measure two groups. In cell order the slab starts in
+// the second half of the particles: the second of two threads measures it.
+Simulation random_box_with_a_stream() {
+    Scene scene = testing::periodic_box_scene();
+    scene.sph.h_tolerance = 1e-12;
+    Particles particles = testing::random_hot_particles(scene, 2000, 0.3, 5);
+    particles.enable(Field::phase);
+    for (std::size_t i = 0; i < particles.size(); ++i)
+        if (particles[Field::position_x][i] >= 0.55 && particles[Field::position_x][i] < 0.75) {
+            particles[Field::phase][i] = 1.0;
+            particles[Field::velocity_x][i] += 2.0;
+        }
+    return Simulation(scene, std::move(particles));
+}
+
+// The thread count changes no bit: every particle's sums run over its own list in list order,
+// on one thread, and the list checks take extremes, counts and sums in particle order
+// (verlet_list.cpp), whichever thread measured what. 40 steps on one thread and on two, list
+// rebuilds among them: every field, bit for bit.
+TEST(StepLoop, ThreadCountChangesNoBit) {
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    Simulation one = random_box_with_a_stream();
+    omp_set_num_threads(2);
+    Simulation two = random_box_with_a_stream();
+    for (int step = 0; step < 40; ++step) {
+        omp_set_num_threads(1);
+        const double dt = one.next_timestep().dt;
+        one.step(dt);
+        omp_set_num_threads(2);
+        ASSERT_TRUE(same_bits(two.next_timestep().dt, dt)) << "step " << step;
+        two.step(dt);
+    }
+    omp_set_num_threads(threads);
+    EXPECT_GT(one.neighbour_list_builds(), 2);
+    EXPECT_EQ(one.neighbour_list_builds(), two.neighbour_list_builds());
+    const Particles& a = one.particles();
+    const Particles& b = two.particles();
+    ASSERT_EQ(a.ids(), b.ids());
+    for (const Field field : a.enabled_fields())
+        for (std::size_t i = 0; i < a.size(); ++i)
+            ASSERT_TRUE(same_bits(a[field][i], b[field][i]))
+                << "field " << static_cast<int>(field) << ", particle " << i;
 }
 
 // On one thread: cells go to threads dynamically, so with two a thread may meet its first

@@ -51,6 +51,7 @@ void VerletList::build(const Particles& particles, const Box& box, const CellGri
     y0_.assign(particles[Field::position_y].begin(), particles[Field::position_y].end());
     z0_.assign(particles[Field::position_z].begin(), particles[Field::position_z].end());
     deviation_.resize(count);
+    displacement_.resize(count);
     built_ = true;
     ++builds_;
 }
@@ -120,43 +121,76 @@ void VerletList::measure_groups(const Particles& particles, const Box& box) {
     const double* x = particles.data(Field::position_x);
     const double* y = particles.data(Field::position_y);
     const double* z = particles.data(Field::position_z);
-    const double* h = particles.data(Field::smoothing_length);
     const std::size_t count = particles.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < count; ++i)
+        displacement_[i] = {box.separation(x[i], x0_[i], 0), box.separation(y[i], y0_[i], 1),
+                            box.separation(z[i], z0_[i], 2)};
+    // The groups' sums in particle order, on one thread, so that their means have the same
+    // bits whatever the thread count.
     for (Group& group : groups_)
         group = Group{};
-    auto displacement = [&](std::size_t i, double out[3]) {
-        out[0] = box.separation(x[i], x0_[i], 0);
-        out[1] = box.separation(y[i], y0_[i], 1);
-        out[2] = box.separation(z[i], z0_[i], 2);
-    };
     for (std::size_t i = 0; i < count; ++i) {
         const auto g = static_cast<std::size_t>(group_of(particles, i));
         if (g >= groups_.size()) groups_.resize(g + 1);
-        double d[3];
-        displacement(i, d);
         for (int a = 0; a < 3; ++a)
-            groups_[g].mean[a] += d[a];
+            groups_[g].mean[a] += displacement_[i][a];
         ++groups_[g].members;
     }
-    for (Group& group : groups_) {
+    for (Group& group : groups_)
         for (double& component : group.mean)
             component /= static_cast<double>(std::max<std::size_t>(group.members, 1));
-        group.smallest_h = std::numeric_limits<double>::infinity();
+    measure_deviations(particles);
+}
+
+void VerletList::measure_deviations(const Particles& particles) {
+    const double* h = particles.data(Field::smoothing_length);
+    const std::size_t count = particles.size();
+    const std::size_t group_count = groups_.size();
+    const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+    thread_groups_.resize(threads * group_count);
+    thread_largest_h_.assign(threads, 0.0);
+    for (Group& group : thread_groups_)
+        group = Group{.smallest_h = std::numeric_limits<double>::infinity()};
+        // Each thread's extremes over its range, then theirs: extremes and counts are the same
+        // taken in any order.
+#pragma omp parallel
+    {
+        const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+        Group* local = thread_groups_.data() + thread * group_count;
+        double largest_h = 0.0;
+#pragma omp for schedule(static) nowait
+        for (std::size_t i = 0; i < count; ++i) {
+            const auto g = static_cast<std::size_t>(group_of(particles, i));
+            const Group& group = groups_[g];
+            const double ex = displacement_[i][0] - group.mean[0],
+                         ey = displacement_[i][1] - group.mean[1],
+                         ez = displacement_[i][2] - group.mean[2];
+            deviation_[i] = std::sqrt(ex * ex + ey * ey + ez * ez);
+            local[g].largest_deviation_of_all =
+                std::max(local[g].largest_deviation_of_all, deviation_[i]);
+            largest_h = std::max(largest_h, h[i]);
+            if (wide_[i]) continue;
+            local[g].largest_deviation = std::max(local[g].largest_deviation, deviation_[i]);
+            local[g].smallest_h = std::min(local[g].smallest_h, h[i]);
+            ++local[g].narrow_members;
+        }
+        thread_largest_h_[thread] = largest_h;
     }
     largest_h_ = 0.0;
-    for (std::size_t i = 0; i < count; ++i) {
-        Group& group = groups_[static_cast<std::size_t>(group_of(particles, i))];
-        double d[3];
-        displacement(i, d);
-        const double ex = d[0] - group.mean[0], ey = d[1] - group.mean[1],
-                     ez = d[2] - group.mean[2];
-        deviation_[i] = std::sqrt(ex * ex + ey * ey + ez * ez);
-        group.largest_deviation_of_all = std::max(group.largest_deviation_of_all, deviation_[i]);
-        largest_h_ = std::max(largest_h_, h[i]);
-        if (wide_[i]) continue;
-        group.largest_deviation = std::max(group.largest_deviation, deviation_[i]);
-        group.smallest_h = std::min(group.smallest_h, h[i]);
-        ++group.narrow_members;
+    for (Group& group : groups_)
+        group.smallest_h = std::numeric_limits<double>::infinity();
+    for (std::size_t thread = 0; thread < threads; ++thread) {
+        largest_h_ = std::max(largest_h_, thread_largest_h_[thread]);
+        for (std::size_t g = 0; g < group_count; ++g) {
+            const Group& local = thread_groups_[thread * group_count + g];
+            Group& group = groups_[g];
+            group.largest_deviation = std::max(group.largest_deviation, local.largest_deviation);
+            group.largest_deviation_of_all =
+                std::max(group.largest_deviation_of_all, local.largest_deviation_of_all);
+            group.smallest_h = std::min(group.smallest_h, local.smallest_h);
+            group.narrow_members += local.narrow_members;
+        }
     }
 }
 

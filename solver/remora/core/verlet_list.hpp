@@ -73,7 +73,10 @@ private:
         std::size_t members = 0, narrow_members = 0;
     };
     int group_of(const Particles& particles, std::size_t i) const;
+    // Each group's mean displacement, then measure_deviations().
     void measure_groups(const Particles& particles, const Box& box);
+    // Each particle's deviation from its group's mean, and each group's extremes.
+    void measure_deviations(const Particles& particles);
     void choose_wide(const Particles& particles, double skin);
 
     NeighbourList pairs_;
@@ -87,7 +90,10 @@ private:
     std::vector<std::size_t> range_start_;  // each thread's first particle in a selection
     std::vector<std::uint64_t> range_kept_; // and how many pairs it kept
     std::vector<double> deviation_;         // |displacement_i - mean of its group|, per covers()
+    std::vector<std::array<double, 3>> displacement_; // since the build, per covers()
     std::vector<Group> groups_;
+    std::vector<Group> thread_groups_;     // each thread's extremes, in measure_groups()
+    std::vector<double> thread_largest_h_; // likewise
     bool built_ = false;
     long builds_ = 0;
 };
