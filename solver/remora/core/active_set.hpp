@@ -7,9 +7,9 @@
 // The loops over the active particles (the h solve, the density sums, the forces) split them
 // among the threads by schedule(static): each thread takes the same contiguous range in every
 // loop, as do the passes that fill the particle records, so that a thread mostly reads what it
-// wrote itself. With dynamic schedules a thread read ranges the other had just written; two
-// threads took 30.5-31.4 ms a step in the stirred box at 64 000/48, against 25.6-26.7 ms
-// (results/bench.md). The particles of a range cost about the same, so the split stays even.
+// wrote itself, where with dynamic schedules it read ranges the other had just written. Two
+// threads' step in the stirred box fell by 4-15% (results/bench.md, issue 20's fifth round).
+// The particles of a range cost about the same, so the split stays even.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
