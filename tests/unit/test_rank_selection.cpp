@@ -1,8 +1,9 @@
 // The banded selection of the study's h rule against a full std::nth_element, over a grid of
-// list sizes, ranks and guesses (good, off by more than the band, far off), with and without
-// weights, with ties: it must give the same element, bit for bit, or nothing exactly when too
-// few are counted. The ties of the 1000-distance lists put dozens in the band, past the
-// small band's count of ranks (rank_selection.cpp), so that both of its selections are checked.
+// list sizes, ranks and guesses (good, off by more than the band, off by more than the wide
+// band), with and without weights, with ties: it must give the same element, bit for bit, or
+// nothing exactly when too few are counted. The ties of the 1000-distance lists put dozens in
+// the band, past the small band's count of ranks (rank_selection.cpp), so that both of its
+// selections are checked.
 #include "remora/sph/rank_selection.hpp"
 
 #include <gtest/gtest.h>
@@ -30,9 +31,15 @@ std::optional<double> full_selection(const std::vector<double>& distances,
 // size, rank, weighted, ties
 using Case = std::tuple<std::size_t, std::size_t, bool, bool>;
 
-// The guess as a multiple of the true answer: within the band, beyond it either side, far off.
-constexpr double guess_factors[] = {1.0, 1.0 + 0.5 * remora::rank_band,
-                                    1.0 - 3.0 * remora::rank_band, 0.3, 4.0};
+// The guess as a multiple of the true answer: within the band; beyond it either side but
+// within the wide band; beyond both (the selection over every distance).
+constexpr double guess_factors[] = {1.0,
+                                    1.0 + 0.5 * remora::rank_band,
+                                    1.0 - 3.0 * remora::rank_band,
+                                    1.0 + 3.0 * remora::rank_band,
+                                    1.0 - 0.5 * remora::wide_rank_band,
+                                    0.3,
+                                    4.0};
 
 class RankSelection : public testing::TestWithParam<Case> {};
 

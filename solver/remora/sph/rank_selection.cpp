@@ -45,19 +45,17 @@ double nth_of_band(std::span<double> band, std::size_t position) {
     return found;
 }
 
-} // namespace
+struct BandCount {
+    std::size_t below = 0, inside = 0, counted = 0;
+};
 
-std::optional<double> nth_smallest(std::span<const double> distances,
-                                   std::span<const double> weights, std::size_t rank,
-                                   double guess) {
-    thread_local std::vector<double> scratch; // reused, never shrunk
-    if (rank == 0) return std::nullopt;
-    const double low = guess * (1.0 - rank_band), high = guess * (1.0 + rank_band);
+// The counting pass: how many counted distances lie below [low, high), how many in it (copied
+// to band in list order) and how many are counted.
+BandCount count_band(std::span<const double> distances, std::span<const double> weights, double low,
+                     double high, double* __restrict band) {
     const double* __restrict r = distances.data();
     const double* __restrict weight = weights.data();
     const std::size_t size = distances.size();
-    if (scratch.size() < size) scratch.resize(size + size / 2);
-    double* __restrict band = scratch.data();
     std::size_t below_low = 0, in_band = 0, counted = 0;
 #ifdef REMORA_AVX512
     // Eight distances a step: the same counts, and the band in the same order.
@@ -90,11 +88,26 @@ std::optional<double> nth_smallest(std::span<const double> distances,
         counted += counts;
     }
 #endif
-    if (counted < rank) return std::nullopt;
-    if (!(below_low < rank && rank <= below_low + in_band))
-        return select_among_all(distances, weights, rank, scratch);
-    // The rank-th smallest overall is the (rank - below_low)-th smallest in [low, high).
-    return nth_of_band({band, in_band}, rank - below_low - 1);
+    return {below_low, in_band, counted};
+}
+
+} // namespace
+
+std::optional<double> nth_smallest(std::span<const double> distances,
+                                   std::span<const double> weights, std::size_t rank,
+                                   double guess) {
+    thread_local std::vector<double> scratch; // reused, never shrunk
+    if (rank == 0) return std::nullopt;
+    if (scratch.size() < distances.size()) scratch.resize(distances.size() + distances.size() / 2);
+    for (const double half_width : {rank_band, wide_rank_band}) {
+        const BandCount count = count_band(distances, weights, guess * (1.0 - half_width),
+                                           guess * (1.0 + half_width), scratch.data());
+        if (count.counted < rank) return std::nullopt;
+        // The rank-th smallest overall is the (rank - below)-th smallest in the band.
+        if (count.below < rank && rank <= count.below + count.inside)
+            return nth_of_band({scratch.data(), count.inside}, rank - count.below - 1);
+    }
+    return select_among_all(distances, weights, rank, scratch);
 }
 
 } // namespace remora

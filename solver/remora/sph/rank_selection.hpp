@@ -14,6 +14,11 @@ namespace remora {
 // Half-width of the band, relative to the guess. In the drag scenes the N_SPH-th distance moves
 // by well under this in a step; the band then holds about 6 N_SPH times this many candidates.
 inline constexpr double rank_band = 0.01;
+// Where the band misses, a second of this half-width before a selection over every distance.
+// In the Mach 1 drag cell the first band missed on 1.2% of the solves, four times in five with
+// the answer below it, where h had fallen by more than 1% in a step; those full selections
+// were 2% of the run.
+inline constexpr double wide_rank_band = 0.1;
 
 // The rank-th smallest (1-based) of the distances whose weight is positive (of every distance
 // when weights is empty), or nullopt when fewer than rank are counted. guess is where the answer
