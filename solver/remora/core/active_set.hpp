@@ -8,7 +8,7 @@
 // among the threads by schedule(static): each thread takes the same contiguous range in every
 // loop, as do the passes that fill the particle records, so that a thread mostly reads what it
 // wrote itself, where with dynamic schedules it read ranges the other had just written. Two
-// threads' step in the stirred box fell by 4-15% (results/bench.md, issue 20's fifth round).
+// threads' step in the stirred box fell by 3-16% (results/bench.md, issue 20's fifth round).
 // The particles of a range cost about the same, so the split stays even.
 #include <cstddef>
 #include <cstdint>
