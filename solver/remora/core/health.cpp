@@ -111,10 +111,9 @@ void name_the_fault(const Particles& particles, long step, std::size_t count,
 }
 
 // index_of(n) for n < count: the particles to check. A branch-free scan of every field first,
-// each thread over its range of the particles in one parallel region (a serial scan was 3% of
-// a two-thread step, the other thread idle; a region for each field cost more than the scan of
-// a 13 000-particle drag cell); the loop that names the particle runs only when it finds
-// something.
+// each thread over its range of the particles, in one parallel region rather than one for
+// each of the twenty or so fields (a serial scan was 3% of a two-thread step, the other thread
+// idle); the loop that names the particle runs only when it finds something.
 template <class IndexOf>
 void check_indices(const Particles& particles, long step, std::size_t count, IndexOf index_of) {
     const CheckedFields fields(particles);
