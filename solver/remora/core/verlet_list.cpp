@@ -150,10 +150,10 @@ void VerletList::measure_deviations(const Particles& particles) {
     const auto threads = static_cast<std::size_t>(omp_get_max_threads());
     thread_groups_.resize(threads * group_count);
     thread_largest_h_.assign(threads, 0.0);
+    // Each thread's extremes over its range, then theirs: extremes and counts are the same
+    // taken in any order.
     for (Group& group : thread_groups_)
         group = Group{.smallest_h = std::numeric_limits<double>::infinity()};
-        // Each thread's extremes over its range, then theirs: extremes and counts are the same
-        // taken in any order.
 #pragma omp parallel
     {
         const auto thread = static_cast<std::size_t>(omp_get_thread_num());

@@ -92,7 +92,7 @@ private:
     std::vector<double> deviation_;         // |displacement_i - mean of its group|, per covers()
     std::vector<std::array<double, 3>> displacement_; // since the build, per covers()
     std::vector<Group> groups_;
-    std::vector<Group> thread_groups_;     // each thread's extremes, in measure_groups()
+    std::vector<Group> thread_groups_;     // each thread's extremes, in measure_deviations()
     std::vector<double> thread_largest_h_; // likewise
     bool built_ = false;
     long builds_ = 0;

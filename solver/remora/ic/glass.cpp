@@ -68,8 +68,8 @@ GlassQuality measure_quality(const Particles& particles, long steps) {
 
 // A cached glass's quality, measured at its first reading and kept beside it, so that later
 // runs need not build a simulation to measure it again (0.09-0.12 s of a 13 000-particle drag
-// run's 0.22 s set-up, results/bench.md). The record names the glass file's SHA-256: a record for other bytes is not
-// used.
+// run's 0.22 s set-up, results/bench.md). The record names the glass file's SHA-256: a record
+// for other bytes is not used.
 fs::path quality_record_file(const fs::path& glass_file) {
     return glass_file.string() + ".quality.json";
 }

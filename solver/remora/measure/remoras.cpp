@@ -12,15 +12,22 @@ namespace remora::measure {
 
 namespace {
 
-double distance_from(const Particles& particles, const Box& box, std::size_t i,
-                     const Vector3& centre) {
-    return std::hypot(box.separation(particles[Field::position_x][i], centre[0], 0),
-                      box.separation(particles[Field::position_y][i], centre[1], 1),
-                      box.separation(particles[Field::position_z][i], centre[2], 2));
-}
-
 constexpr std::array<Field, 3> position_fields{Field::position_x, Field::position_y,
                                                Field::position_z};
+
+// x_i - centre, minimum image.
+Vector3 offset_from(const Particles& particles, const Box& box, std::size_t i,
+                    const Vector3& centre) {
+    Vector3 offset;
+    for (int a = 0; a < 3; ++a)
+        offset[a] = box.separation(particles[position_fields[a]][i], centre[a], a);
+    return offset;
+}
+
+double squared_norm(const Vector3& v) {
+    return v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+}
+
 constexpr std::array<Field, 3> velocity_fields{Field::velocity_x, Field::velocity_y,
                                                Field::velocity_z};
 
@@ -66,11 +73,8 @@ long RemoraTracker::update(const Particles& particles, const Box& box, const Clu
     const double skip_squared = watch_radius * watch_radius * (1.0 + 1e-9);
     for (std::size_t i = 0; i < particles.size(); ++i) {
         if (phase[i] == 1.0) continue;
-        Vector3 offset;
-        for (int a = 0; a < 3; ++a)
-            offset[a] = box.separation(particles[position_fields[a]][i], clump.position[a], a);
-        if (offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2] > skip_squared)
-            continue;
+        const Vector3 offset = offset_from(particles, box, i, clump.position);
+        if (squared_norm(offset) > skip_squared) continue;
         const double distance = std::hypot(offset[0], offset[1], offset[2]);
         const std::uint64_t id = ids[i];
         bool timed = false;
@@ -179,14 +183,10 @@ void RadialDistribution::accumulate(const Particles& particles, const Box& box,
     for (std::size_t i = 0; i < particles.size(); ++i) {
         if (phase[i] == 1.0) continue;
         ++hot;
-        double squared = 0.0;
-        for (int a = 0; a < 3; ++a) {
-            const double d = box.separation(particles[position_fields[a]][i], clump.position[a], a);
-            squared += d * d;
-        }
-        if (squared > skip_squared) continue;
-        const auto shell = static_cast<std::size_t>(
-            distance_from(particles, box, i, clump.position) / shell_width_);
+        const Vector3 offset = offset_from(particles, box, i, clump.position);
+        if (squared_norm(offset) > skip_squared) continue;
+        const auto shell =
+            static_cast<std::size_t>(std::hypot(offset[0], offset[1], offset[2]) / shell_width_);
         if (shell < counts_.size()) counts_[shell] += 1.0;
     }
     expected_per_volume_ += static_cast<double>(hot) / box.volume();
