@@ -1,7 +1,8 @@
 // The force loop's pack in eight lanes (remora/sph/neighbour_pack.hpp) against its one-by-one
 // form: every column the same, bit for bit, for every neighbour count up to a few blocks of
 // eight (so every tail length), in periodic and open boxes, with separations at the image
-// threshold, a signed zero and NaN. Where the build does not target AVX-512 the dispatcher is
+// threshold, a signed zero and NaN, the padding of the last block included; and that padding a
+// copy of the block's first neighbour. Where the build does not target AVX-512 the dispatcher is
 // the one-by-one form, and the test holds trivially.
 #include "remora/sph/neighbour_pack.hpp"
 
@@ -46,6 +47,7 @@ const std::pair<Column, const char*> packed_columns[] = {
     {&PackedNeighbours::dvx, "dvx"},
     {&PackedNeighbours::dvy, "dvy"},
     {&PackedNeighbours::dvz, "dvz"},
+    {&PackedNeighbours::distance, "distance"},
     {&PackedNeighbours::mass, "mass"},
     {&PackedNeighbours::h, "h"},
     {&PackedNeighbours::density, "density"},
@@ -61,18 +63,30 @@ TEST_P(NeighbourPack, LanesGiveTheLoopsBits) {
     const std::vector<ParticleRecord> records = random_records(60, 17);
     for (std::size_t count = 0; count <= 40; ++count) {
         std::vector<std::uint32_t> neighbours(count);
-        for (std::size_t k = 0; k < count; ++k)
+        std::vector<double> distances(count);
+        for (std::size_t k = 0; k < count; ++k) {
             neighbours[k] = static_cast<std::uint32_t>((7 * k + 3) % 60);
+            distances[k] = 0.01 * static_cast<double>(k + 1);
+        }
         PackedNeighbours expected, actual;
         expected.reserve(count);
         actual.reserve(count);
-        pack_neighbours_one_by_one(records, box, 11, neighbours, expected);
-        pack_neighbours(records, box, 11, neighbours, actual);
+        const NeighbourRows rows{neighbours, distances.data()};
+        const std::size_t lanes = whole_blocks(count);
+        EXPECT_EQ(pack_neighbours_one_by_one(records, box, 11, rows, expected), lanes);
+        EXPECT_EQ(pack_neighbours(records, box, 11, rows, actual), lanes);
         for (const auto& [column, name] : packed_columns)
-            for (std::size_t k = 0; k < count; ++k)
+            for (std::size_t k = 0; k < lanes; ++k)
                 EXPECT_TRUE(same_bits((actual.*column)[k], (expected.*column)[k]))
                     << name << " of neighbour " << k << " of " << count << ": "
                     << (actual.*column)[k] << " against " << (expected.*column)[k];
+        // The last block's lanes beyond the count repeat its first neighbour, for the pair
+        // function to run over without a tail.
+        for (const auto& [column, name] : packed_columns)
+            for (std::size_t k = count; k < lanes; ++k)
+                EXPECT_TRUE(
+                    same_bits((expected.*column)[k], (expected.*column)[lanes - pack_block]))
+                    << name << " of padding lane " << k << " of " << count;
     }
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // Where the build targets AVX-512 (F, VL and BW), a few loops over scattered data run in eight
 // lanes beside their one-by-one forms, with the same bits: the neighbour search's
-// (neighbour_simd.hpp), the rank selection's counting pass (sph/rank_selection.cpp) and the
-// force loop's pack (sph/neighbour_pack.hpp).
+// (neighbour_simd.hpp), the rank selection's counting pass and its ranks of a small band
+// (sph/rank_selection.cpp) and the force loop's pack (sph/neighbour_pack.hpp).
 // REMORA_AVX512 says that the lanes are compiled in.
 #include <cstdint>
 

@@ -153,15 +153,15 @@ void fill_records(const HydroArrays& a, std::size_t count, std::vector<ParticleR
 }
 
 // The pair function over the columns, each pair independent of the others: GCC runs it in
-// SIMD lanes.
+// SIMD lanes. lanes is a whole number of blocks (the pack pads the last), so that no pair runs
+// in a scalar tail.
 template <class Symmetrisation>
-void interact_packed(const HydroSide& self, std::span<const double> distances,
-                     const PairParameters& parameters, PackedNeighbours& p) {
-    const std::size_t pairs = distances.size();
+void interact_packed(const HydroSide& self, std::size_t lanes, const PairParameters& parameters,
+                     PackedNeighbours& p) {
 #if !defined(__clang__) // GCC's pragma; Clang would warn that it does not know it
 #pragma GCC ivdep
 #endif
-    for (std::size_t k = 0; k < pairs; ++k) {
+    for (std::size_t k = 0; k < lanes; ++k) {
         const HydroSide other{.mass = p.mass[k],
                               .smoothing_length = p.h[k],
                               .density = p.density[k],
@@ -169,7 +169,7 @@ void interact_packed(const HydroSide& self, std::span<const double> distances,
                               .sound_speed = p.sound_speed[k],
                               .viscosity_factor = p.viscosity_factor[k]};
         const PairResult result = interact_one_sided<Symmetrisation, false>(
-            {p.dx[k], p.dy[k], p.dz[k], p.dvx[k], p.dvy[k], p.dvz[k], distances[k]}, self, other,
+            {p.dx[k], p.dy[k], p.dz[k], p.dvx[k], p.dvy[k], p.dvz[k], p.distance[k]}, self, other,
             parameters);
         p.ax[k] = result.ax;
         p.ay[k] = result.ay;
@@ -192,9 +192,10 @@ std::size_t accumulate_packed(const HydroArrays& a, std::span<const ParticleReco
     const std::uint64_t first = neighbours.offsets[i];
     const std::size_t pairs = neighbours.count(i);
     packed.reserve(pairs);
-    pack_neighbours(records, box, i, {neighbours.indices.data() + first, pairs}, packed);
-    interact_packed<Symmetrisation>(
-        side_of<false>(a, i), {neighbours.distances.data() + first, pairs}, parameters, packed);
+    const std::size_t lanes = pack_neighbours(
+        records, box, i,
+        {{neighbours.indices.data() + first, pairs}, neighbours.distances.data() + first}, packed);
+    interact_packed<Symmetrisation>(side_of<false>(a, i), lanes, parameters, packed);
     Received received;
     for (std::size_t k = 0; k < pairs; ++k)
         received.add({packed.ax[k], packed.ay[k], packed.az[k], packed.du[k], packed.abs_mu[k]});

@@ -3,6 +3,7 @@
 #include "remora/core/simd.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <vector>
 
 namespace remora {
@@ -22,13 +23,42 @@ std::optional<double> select_among_all(std::span<const double> distances,
     return *nth;
 }
 
-// The (position + 1)-th smallest of the band. The band holds about four values (the drag
-// scenes' mean). Each value's rank among them is counted, ties broken by place, and the value
-// of the rank wanted taken: no branch on the data, where an insertion sort branched on every
-// comparison of values in no order, and took 4% of the stirred box's step more
-// (results/bench.md). The same value as std::nth_element's.
+// The band's ranks: each value's rank among them counted, ties broken by place, and the value of
+// the rank wanted taken, with no branch on the data. The band holds about four values (the drag
+// scenes' mean), where an insertion sort had branched on every comparison of values in no
+// order, and taken 4% of the stirred box's step more (results/bench.md).
+#ifdef REMORA_AVX512
+// Up to eight values, all ranked at once in eight lanes: a fixed eight rounds, each lane's
+// value against one other's. The lanes beyond the band hold +infinity, which is below nothing
+// and ranks after every lane. GCC's own vectorisation of the loop below spent more on its
+// prologue and tails, at so few values, than on the ranks (results/bench.md).
+double nth_of_eight(std::span<const double> band, std::size_t position) {
+    const auto valid = static_cast<__mmask8>((1u << band.size()) - 1u);
+    const __m512d values = _mm512_mask_loadu_pd(
+        _mm512_set1_pd(std::numeric_limits<double>::infinity()), valid, band.data());
+    const __m512i one = _mm512_set1_epi64(1);
+    __m512i rank = _mm512_setzero_si512();
+    for (unsigned b = 0; b < 8; ++b) {
+        const __m512d other = _mm512_maskz_permutexvar_pd(0xFF, _mm512_set1_epi64(b), values);
+        // The lanes a that value b ranks below: smaller, or equal and before a.
+        const auto after_b = static_cast<__mmask8>(0xFEu << b);
+        const __mmask8 below = _mm512_cmp_pd_mask(other, values, _CMP_LT_OQ) |
+                               _mm512_mask_cmp_pd_mask(after_b, other, values, _CMP_EQ_OQ);
+        rank = _mm512_mask_add_epi64(rank, below, rank, one);
+    }
+    const __mmask8 wanted = _mm512_mask_cmpeq_epi64_mask(
+        valid, rank, _mm512_set1_epi64(static_cast<long long>(position)));
+    // No lane when the values are not ordered (a NaN), as the loop below then finds none.
+    return wanted != 0 ? band[static_cast<std::size_t>(__builtin_ctz(wanted))] : 0.0;
+}
+#endif
+
+// The (position + 1)-th smallest of the band: the same value as std::nth_element's.
 double nth_of_band(std::span<double> band, std::size_t position) {
     constexpr std::size_t small_band = 16;
+#ifdef REMORA_AVX512
+    if (band.size() <= 8) return nth_of_eight(band, position);
+#endif
     if (band.size() > small_band) {
         const auto nth = band.begin() + static_cast<std::ptrdiff_t>(position);
         std::nth_element(band.begin(), nth, band.end());
