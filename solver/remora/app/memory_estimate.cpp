@@ -62,6 +62,10 @@ constexpr double union_over_gather = 1.1;
 // A cell grid's bytes per particle (cell index and sorted index) and per cell (start and fill).
 constexpr double grid_particle_bytes = 2 * index_bytes;
 constexpr double grid_cell_bytes = 2 * index_bytes;
+// The searches' copies of the positions in cell order (CellOrderedColumns, neighbours.hpp),
+// each kept between searches: positions and reach for the list build, positions for the
+// smoothing-length search.
+constexpr double search_column_bytes = 7 * value_bytes;
 // CellGrid never makes more than about 8 cells per particle (neighbours.cpp).
 constexpr double most_cells_per_particle = 8.0;
 
@@ -142,7 +146,7 @@ MemoryEstimate simulation_memory(const Scene& scene, const std::vector<Populatio
                                 interacting_pairs * interacting_pair_bytes + list_particle_bytes);
         if (neighbours > 0.0) cells += population.count * cells_per_neighbour / neighbours;
     }
-    estimate.cells = grid_bytes(count, cells);
+    estimate.cells = grid_bytes(count, cells) + count * search_column_bytes;
     if (scene.gravity.type == GravityType::periodic) {
         estimate.gravity_mesh = gravity_mesh_bytes(scene.gravity.mesh);
         const double cutoff = std::max(cutoff_per_split_scale * split_scale_per_cell *

@@ -22,9 +22,9 @@
 
 namespace remora {
 
-// The particles order[begin, end) of one cell, read at x[order[k]] and so on, with a column
-// copied beside their positions: each particle's list reach R_j in the list build, null (not
-// copied) in the smoothing-length search.
+// The particles order[begin, end) of one cell, their positions and a column beside them read
+// at x[k] and so on, in cell order (CellOrderedColumns): each particle's list reach R_j in the
+// list build, null (not copied) in the smoothing-length search.
 struct CellParticles {
     const std::uint32_t* order;
     std::uint32_t begin, end;
@@ -57,14 +57,13 @@ inline std::size_t gather_near_box_one_by_one(const CellParticles& in, const Nea
                                               const GatheredCandidates& out) {
     std::size_t slot = 0;
     for (std::uint32_t k = in.begin; k < in.end; ++k) {
-        const std::uint32_t j = in.order[k];
-        out.index[slot] = j;
-        out.x[slot] = in.x[j];
-        out.y[slot] = in.y[j];
-        out.z[slot] = in.z[j];
-        if (in.reach) out.reach[slot] = in.reach[j];
-        const double gx = gap_to_box(in.x[j], box, 0), gy = gap_to_box(in.y[j], box, 1),
-                     gz = gap_to_box(in.z[j], box, 2);
+        out.index[slot] = in.order[k];
+        out.x[slot] = in.x[k];
+        out.y[slot] = in.y[k];
+        out.z[slot] = in.z[k];
+        if (in.reach) out.reach[slot] = in.reach[k];
+        const double gx = gap_to_box(in.x[k], box, 0), gy = gap_to_box(in.y[k], box, 1),
+                     gz = gap_to_box(in.z[k], box, 2);
         slot += gx * gx + gy * gy + gz * gz < box.radius_squared ? 1 : 0;
     }
     return slot;
@@ -86,15 +85,14 @@ inline __m512d gap_to_box_avx512(__m512d coordinate, const NearBox& box, int axi
 inline std::size_t gather_near_box_avx512(const CellParticles& in, const NearBox& box,
                                           const GatheredCandidates& out) {
     const __m512d radius_squared = _mm512_set1_pd(box.radius_squared);
-    const __m512d zero = _mm512_setzero_pd();
     std::size_t slot = 0;
     for (std::uint32_t k = in.begin; k < in.end; k += 8) {
         const std::uint32_t lanes = in.end - k < 8 ? in.end - k : 8;
         const auto valid = static_cast<__mmask8>((1u << lanes) - 1u);
         const __m256i j = _mm256_maskz_loadu_epi32(valid, in.order + k);
-        const __m512d x = _mm512_mask_i32gather_pd(zero, valid, j, in.x, 8);
-        const __m512d y = _mm512_mask_i32gather_pd(zero, valid, j, in.y, 8);
-        const __m512d z = _mm512_mask_i32gather_pd(zero, valid, j, in.z, 8);
+        const __m512d x = _mm512_maskz_loadu_pd(valid, in.x + k);
+        const __m512d y = _mm512_maskz_loadu_pd(valid, in.y + k);
+        const __m512d z = _mm512_maskz_loadu_pd(valid, in.z + k);
         const __m512d gx = gap_to_box_avx512(x, box, 0), gy = gap_to_box_avx512(y, box, 1),
                       gz = gap_to_box_avx512(z, box, 2);
         const __m512d gap_squared = _mm512_add_pd(
@@ -106,8 +104,7 @@ inline std::size_t gather_near_box_avx512(const CellParticles& in, const NearBox
         compress_store(out.y + slot, keep, y);
         compress_store(out.z + slot, keep, z);
         if (in.reach)
-            compress_store(out.reach + slot, keep,
-                           _mm512_mask_i32gather_pd(zero, keep, j, in.reach, 8));
+            compress_store(out.reach + slot, keep, _mm512_maskz_loadu_pd(keep, in.reach + k));
         slot += static_cast<unsigned>(__builtin_popcount(keep));
     }
     return slot;

@@ -92,12 +92,30 @@ double CellGrid::expected_pairs(std::span<const double> reach) const {
     return pairs;
 }
 
-void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, std::size_t cell,
-                            double radius, const double* reach_column) {
+void CellOrderedColumns::fill(const Particles& particles, const CellGrid& grid,
+                              const double* reach_column) {
+    const std::uint32_t* order = grid.order().data();
+    const double* px = particles.data(Field::position_x);
+    const double* py = particles.data(Field::position_y);
+    const double* pz = particles.data(Field::position_z);
+    const std::size_t count = grid.order().size();
+    for (std::vector<double>* column : {&x, &y, &z})
+        column->resize(count);
+    reach.resize(reach_column ? count : 0);
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < count; ++k) {
+        const std::uint32_t j = order[k];
+        x[k] = px[j];
+        y[k] = py[j];
+        z[k] = pz[j];
+        if (reach_column) reach[k] = reach_column[j];
+    }
+}
+
+void CandidateBlock::gather(const CellOrderedColumns& columns, const CellGrid& grid,
+                            std::size_t cell, double radius) {
     const auto& order = grid.order();
-    const double* __restrict px = particles.data(Field::position_x);
-    const double* __restrict py = particles.data(Field::position_y);
-    const double* __restrict pz = particles.data(Field::position_z);
+    const double* reach_column = columns.reach.empty() ? nullptr : columns.reach.data();
     std::size_t total = 0;
     grid.for_each_cell_near_cell(cell, radius, [&](std::size_t other) {
         total += grid.cell_end(other) - grid.cell_begin(other);
@@ -125,11 +143,12 @@ void CandidateBlock::gather(const Particles& particles, const CellGrid& grid, st
     }
     std::size_t slot = 0;
     grid.for_each_cell_near_cell(cell, radius, [&](std::size_t other) {
-        slot += gather_near_box(
-            {order.data(), grid.cell_begin(other), grid.cell_end(other), px, py, pz, reach_column},
-            near,
-            {index.data() + slot, x.data() + slot, y.data() + slot, z.data() + slot,
-             reach.data() + slot});
+        slot +=
+            gather_near_box({order.data(), grid.cell_begin(other), grid.cell_end(other),
+                             columns.x.data(), columns.y.data(), columns.z.data(), reach_column},
+                            near,
+                            {index.data() + slot, x.data() + slot, y.data() + slot, z.data() + slot,
+                             reach.data() + slot});
     });
     count = slot;
 }

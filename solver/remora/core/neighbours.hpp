@@ -85,6 +85,14 @@ private:
     std::vector<std::uint32_t> fill_;
 };
 
+// The particles' positions, and a column beside them (the list reach, or none), copied in the
+// grid's cell order before a search, so that a cell's candidates are read contiguously rather
+// than gathered by index: each particle is a candidate of dozens of cells (results/bench.md).
+struct CellOrderedColumns {
+    std::vector<double> x, y, z, reach;
+    void fill(const Particles& particles, const CellGrid& grid, const double* reach_column);
+};
+
 // The candidates of one cell, copied into contiguous arrays so that the distance loop over
 // them vectorises.
 // The arrays are kept at the largest size seen and only their first size() entries are the
@@ -98,10 +106,10 @@ struct CandidateBlock {
 
     std::size_t size() const { return count; }
 
-    // Every particle within radius of the cell's box (minimum image), in cell order, with
-    // its entry of reach_column (null: none).
-    void gather(const Particles& particles, const CellGrid& grid, std::size_t cell, double radius,
-                const double* reach_column);
+    // Every particle within radius of the cell's box (minimum image), in cell order, with its
+    // entry of the columns' reach where they have one.
+    void gather(const CellOrderedColumns& columns, const CellGrid& grid, std::size_t cell,
+                double radius);
     // distance_squared[k] = |x_i - x_k|^2 (minimum image) for every candidate k.
     void distances_from(const Box& box, double xi, double yi, double zi);
 };
@@ -257,6 +265,10 @@ void for_each_particle_with_candidates(const Particles& particles, const Box& bo
     const double* y = particles.data(Field::position_y);
     const double* z = particles.data(Field::position_z);
     const std::size_t cells = grid.cell_count();
+    // This thread's, reused; the OpenMP threads read it through the reference.
+    thread_local CellOrderedColumns storage;
+    storage.fill(particles, grid, reach_column);
+    const CellOrderedColumns& columns = storage;
 #pragma omp parallel
     {
         // One per thread, kept between searches, so that a search allocates nothing once its
@@ -265,7 +277,7 @@ void for_each_particle_with_candidates(const Particles& particles, const Box& bo
 #pragma omp for schedule(dynamic, 16)
         for (std::size_t cell = 0; cell < cells; ++cell) {
             if (grid.cell_begin(cell) == grid.cell_end(cell)) continue;
-            block.gather(particles, grid, cell, radius_of_cell(cell), reach_column);
+            block.gather(columns, grid, cell, radius_of_cell(cell));
             for (std::uint32_t k = grid.cell_begin(cell); k < grid.cell_end(cell); ++k) {
                 const std::uint32_t i = order[k];
                 block.distances_from(box, x[i], y[i], z[i]);
