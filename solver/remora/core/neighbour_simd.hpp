@@ -1,15 +1,15 @@
 #pragma once
-// The neighbour search's three loops over scattered particles, each in a one-by-one form and,
-// where the build targets AVX-512, in eight lanes:
-// - the gather keeps the particles of a nearby cell that lie within the search radius of a
-//   cell's box;
+// The neighbour search's three loops, each in a one-by-one form and, where the build targets
+// AVX-512, in eight lanes:
+// - the gather keeps the particles of a nearby cell (their positions read in cell order,
+//   CellOrderedColumns in neighbours.hpp) that lie within the search radius of a cell's box;
 // - the list build keeps, of one particle's candidates, those within its support, with their
 //   distances, and apart those of them that lie outside the candidate's own support;
 // - the list's distance pass measures a particle's distances to its listed neighbours, from
 //   position records (PositionRecord), each one load, transposed into lanes.
 // A loop that keeps its items one at a time is a chain of dependent stores, and GCC neither
 // gathers under this machine's tuning nor vectorises a square root that may set errno; the
-// lanes gather, compress and take eight roots at once. Both forms give the same items in the
+// lanes load, compress and take eight roots at once. Both forms give the same items in the
 // same order with the same bits (tests/unit/test_neighbour_simd.cpp).
 #include "remora/core/box.hpp"
 #include "remora/core/simd.hpp"

@@ -30,13 +30,30 @@ struct PackedNeighbours {
     std::vector<double> dx, dy, dz, dvx, dvy, dvz, distance;
     std::vector<double> mass, h, density, pressure, sound_speed, viscosity_factor;
     std::vector<double> ax, ay, az, du, abs_mu;
+    // What the pack fills, and what the pair function writes.
+    std::array<std::vector<double>*, 13> inputs() {
+        return {&dx,
+                &dy,
+                &dz,
+                &dvx,
+                &dvy,
+                &dvz,
+                &distance,
+                &mass,
+                &h,
+                &density,
+                &pressure,
+                &sound_speed,
+                &viscosity_factor};
+    }
+    std::array<std::vector<double>*, 5> outputs() { return {&ax, &ay, &az, &du, &abs_mu}; }
     // Room for size neighbours in whole blocks.
     void reserve(std::size_t size) {
         const std::size_t blocks = whole_blocks(size);
         if (dx.size() >= blocks) return;
-        for (std::vector<double>* column :
-             {&dx, &dy, &dz, &dvx, &dvy, &dvz, &distance, &mass, &h, &density, &pressure,
-              &sound_speed, &viscosity_factor, &ax, &ay, &az, &du, &abs_mu})
+        for (std::vector<double>* column : inputs())
+            column->resize(blocks + blocks / 2);
+        for (std::vector<double>* column : outputs())
             column->resize(blocks + blocks / 2);
     }
 };
@@ -83,10 +100,8 @@ inline std::size_t pack_neighbours_one_by_one(std::span<const ParticleRecord> re
         p.viscosity_factor[k] = other.viscosity_factor;
     }
     const std::size_t padded = whole_blocks(neighbours.size());
-    for (std::size_t k = neighbours.size(); k < padded; ++k)
-        for (std::vector<double>* column :
-             {&p.dx, &p.dy, &p.dz, &p.dvx, &p.dvy, &p.dvz, &p.distance, &p.mass, &p.h, &p.density,
-              &p.pressure, &p.sound_speed, &p.viscosity_factor})
+    for (std::vector<double>* column : p.inputs())
+        for (std::size_t k = neighbours.size(); k < padded; ++k)
             (*column)[k] = (*column)[padded - pack_block];
     return padded;
 }
